@@ -1,0 +1,61 @@
+"""DESIGN.md §1: the package boundaries, checked by parsing every module's imports."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# package -> top-level modules it must never import
+FORBIDDEN = {
+    "measurements": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun", "cv2", "scipy"},
+    "estimator": {"sim_world", "mujoco", "rerun", "evaluation", "scenarios"},
+    "evaluation": {"sim_world", "estimator", "scenarios", "mujoco"},
+    "sim_world": {"estimator", "evaluation", "scenarios", "rerun"},
+}
+RERUN_ALLOWED = {"evaluation/visualization.py"}
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(), filename=str(path))
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(a.name.split(".")[0] for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module.split(".")[0])
+    return names
+
+
+def _modules(package: str) -> list[Path]:
+    return sorted((ROOT / package).rglob("*.py"))
+
+
+@pytest.mark.parametrize("package", sorted(FORBIDDEN))
+def test_package_respects_boundaries(package: str) -> None:
+    bad = []
+    for path in _modules(package):
+        rel = path.relative_to(ROOT).as_posix()
+        forbidden = FORBIDDEN[package] - ({"rerun"} if rel in RERUN_ALLOWED else set())
+        hit = _imports(path) & forbidden
+        if hit:
+            bad.append(f"{rel} imports {sorted(hit)}")
+    assert not bad, "\n".join(bad)
+
+
+def test_measurements_imports_only_numpy() -> None:
+    allowed = {"numpy", "measurements", "__future__", "dataclasses", "typing", "types", "math"}
+    for path in _modules("measurements"):
+        extra = _imports(path) - allowed
+        assert not extra, f"{path.name} imports {sorted(extra)}"
+
+
+def test_rerun_only_in_visualization() -> None:
+    for package in ("measurements", "sim_world", "estimator", "scenarios", "evaluation"):
+        for path in _modules(package):
+            rel = path.relative_to(ROOT).as_posix()
+            if rel not in RERUN_ALLOWED:
+                assert "rerun" not in _imports(path), f"{rel} imports rerun"
