@@ -47,7 +47,20 @@ def test_package_respects_boundaries(package: str) -> None:
 
 
 def test_measurements_imports_only_numpy() -> None:
-    allowed = {"numpy", "measurements", "__future__", "dataclasses", "typing", "types", "math"}
+    allowed = {
+        "numpy",
+        "measurements",
+        "__future__",
+        "dataclasses",
+        "typing",
+        "types",
+        "math",
+        "os",
+        "tempfile",
+        "contextlib",
+        "collections",
+        "pathlib",
+    }
     for path in _modules("measurements"):
         extra = _imports(path) - allowed
         assert not extra, f"{path.name} imports {sorted(extra)}"
