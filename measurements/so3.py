@@ -39,7 +39,7 @@ def log(R: np.ndarray) -> np.ndarray:
     if cos_t > 1.0 - 1e-10:
         return 0.5 * w
     theta = np.arccos(cos_t)
-    if cos_t < -1.0 + 1e-6:
+    if cos_t < -1.0 + 1e-10:
         # Near pi: axis from the symmetric part.
         B = 0.5 * (R + np.eye(3))
         axis = np.sqrt(np.clip(np.diag(B), 0.0, None))

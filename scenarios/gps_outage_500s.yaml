@@ -1,0 +1,14 @@
+name: gps_outage_500s
+description: "The paper's 12-minute flight; GPS lost from 500 s to the end (Table 2, rows 3-4)"
+seed: 7
+mission: {preset: paper_flight}
+timeline:
+  - {type: gps_outage, t0_s: 500.0, t1_s: 720.0}
+variants: [ekf, ekf_no_vo, ekf_ideal_vo]
+gates:
+  # The paper's Table 2 figures for the full system over [500, 720] s; never loosened.
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, max: 3.57, note: "paper Table 2: 3.5654 m"}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, max: 3.88, note: "paper Table 2: 3.8767 m"}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, max: 0.55, note: "paper Table 2: 0.5535 m"}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, min: 5.0, note: "IMU alone drifts"}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, min: 5.0, note: "IMU alone drifts"}
