@@ -1,0 +1,76 @@
+"""Ground truth (world ENU, take-off origin) expressed in the estimator's nav frame (NED, first GPS fix).
+
+The nav frame of the paper (Sec. 4) is a local NED tangent plane at the first GPS fix; ground truth lives
+in the world ENU tangent plane at the take-off point. Positions go through geodetic coordinates (pymap3d,
+WGS84), so the few-km offset between the two tangent planes is handled exactly; orientations and
+velocities are rotated by ``R_n_w`` = (ENU at the take-off origin) -> (NED at the nav origin).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pymap3d
+
+from measurements import GroundTruthTrack
+
+
+@dataclass(frozen=True, slots=True)
+class NavTrack:
+    """A pose track in the nav frame ``n`` (NED). ``v_n_m_s`` is None when only poses are known (TUM files)."""
+
+    t_s: np.ndarray  # (N,)
+    p_nb_m: np.ndarray  # (N, 3) body (IMU) origin in nav
+    R_nb: np.ndarray  # (N, 3, 3) body FRD -> nav NED
+    v_n_m_s: np.ndarray | None = None  # (N, 3)
+
+    def __post_init__(self) -> None:
+        n = np.shape(self.t_s)[0]
+        for name, shape in (("p_nb_m", (n, 3)), ("R_nb", (n, 3, 3))):
+            if np.shape(getattr(self, name)) != shape:
+                raise ValueError(f"NavTrack.{name}: expected shape {shape}, got {np.shape(getattr(self, name))}")
+        if self.v_n_m_s is not None and np.shape(self.v_n_m_s) != (n, 3):
+            raise ValueError(f"NavTrack.v_n_m_s: expected shape {(n, 3)}, got {np.shape(self.v_n_m_s)}")
+        if n > 1 and not np.all(np.diff(self.t_s) > 0):
+            raise ValueError("NavTrack.t_s: timestamps must be strictly increasing")
+
+
+def _R_ned_ecef(lat_deg: float, lon_deg: float) -> np.ndarray:
+    """Rows are the north, east, down unit vectors at (lat, lon) in ECEF."""
+    lat, lon = np.radians(lat_deg), np.radians(lon_deg)
+    sl, cl, so, co = np.sin(lat), np.cos(lat), np.sin(lon), np.cos(lon)
+    return np.array([[-sl * co, -sl * so, cl], [-so, co, 0.0], [-cl * co, -cl * so, -sl]])
+
+
+def _R_enu_ecef(lat_deg: float, lon_deg: float) -> np.ndarray:
+    """Rows are the east, north, up unit vectors at (lat, lon) in ECEF."""
+    ned = _R_ned_ecef(lat_deg, lon_deg)
+    return np.stack([ned[1], ned[0], -ned[2]])
+
+
+def R_n_w(world_origin_deg: tuple[float, float], nav_origin_deg: tuple[float, float]) -> np.ndarray:
+    """Rotation of world-ENU vectors (tangent plane at ``world_origin``) into nav-NED (at ``nav_origin``)."""
+    return _R_ned_ecef(*nav_origin_deg) @ _R_enu_ecef(*world_origin_deg).T
+
+
+def ground_truth_in_nav(gt: GroundTruthTrack, nav_origin: tuple[float, float, float]) -> NavTrack:
+    """Ground truth in the nav frame whose origin is the geodetic point ``nav_origin`` = (lat deg, lon deg, h m).
+
+    p_nb: ENU -> geodetic -> NED (pymap3d, vectorised); R_nb = R_n_w R_wb; v_n = R_n_w v_w.
+    """
+    lat0, lon0, h0 = (float(x) for x in nav_origin)
+    if not (-90.0 <= lat0 <= 90.0 and -180.0 <= lon0 <= 360.0 and np.isfinite(h0)):
+        raise ValueError(f"nav_origin: {nav_origin!r} is not a geodetic point (lat deg, lon deg, height m)")
+    p_w = np.asarray(gt.p_wb_m, dtype=float)
+    lat, lon, h = pymap3d.enu2geodetic(
+        p_w[:, 0], p_w[:, 1], p_w[:, 2], gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m
+    )
+    n, e, d = pymap3d.geodetic2ned(lat, lon, h, lat0, lon0, h0)
+    R = R_n_w((gt.origin_lat_deg, gt.origin_lon_deg), (lat0, lon0))
+    return NavTrack(
+        t_s=np.asarray(gt.t_s, dtype=float),
+        p_nb_m=np.column_stack([n, e, d]),
+        R_nb=np.einsum("ij,njk->nik", R, gt.R_wb),
+        v_n_m_s=np.asarray(gt.v_w_m_s) @ R.T,
+    )
