@@ -1,0 +1,237 @@
+"""EuRoC/ASL-layout dataset folder (DESIGN.md §3): write simulated records, read them back as records.
+
+Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
+``data.csv`` and a ``sensor.yaml``), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
+only when images are written). Timestamps are integer nanoseconds on the one scenario clock.
+Every file is written to a temporary name and renamed (``measurements.io``).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from measurements import BaroSample, GpsFix, GroundTruthTrack, ImuSample, RelativePose, so3
+from measurements.io import atomic_write_text
+
+IMU_HEADER = (
+    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+    "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]"
+)
+GPS_HEADER = (
+    "#timestamp [ns],lat [deg],lon [deg],height [m],v_n [m s^-1],v_e [m s^-1],v_d [m s^-1],"
+    "h_acc [m],v_acc [m],num_sats,speed_acc [m s^-1]"
+)
+BARO_HEADER = "#timestamp [ns],pressure [Pa],temperature [K]"
+GT_HEADER = (
+    "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],"
+    "v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],"
+    "b_w_RS_S_z [rad s^-1],b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2],"
+    "w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],f_RS_S_x [m s^-2],f_RS_S_y [m s^-2],f_RS_S_z [m s^-2]"
+)
+VO_HEADER = "#t_from [ns],t_to [ns],p_x [m],p_y [m],p_z [m],q_x [],q_y [],q_z [],q_w [],cov_upper_6x6 (21 values)"
+CAM_HEADER = "#timestamp [ns],filename"
+
+
+class DatasetError(ValueError):
+    """A dataset folder that is missing files or holds malformed rows."""
+
+
+def ns(t_s: np.ndarray | float) -> np.ndarray:
+    """Seconds -> integer nanoseconds (rounded)."""
+    return np.rint(np.asarray(t_s, dtype=float) * 1e9).astype(np.int64)
+
+
+def _csv(header: str, t_ns: np.ndarray, cols: np.ndarray, fmt: str = "%.9e") -> str:
+    """CSV text: integer-ns first column, then ``cols`` formatted with ``fmt`` (exact for ns < 2**53)."""
+    buf = io.StringIO()
+    data = np.column_stack([np.asarray(t_ns, dtype=float), cols]) if len(t_ns) else np.zeros((0, 1 + cols.shape[1]))
+    np.savetxt(buf, data, fmt=["%d"] + [fmt] * cols.shape[1], delimiter=",", header=header[1:], comments="#")
+    return buf.getvalue()
+
+
+def _write_yaml(path: Path, data: dict[str, Any]) -> None:
+    atomic_write_text(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=None))
+
+
+def write_imu(root: Path, samples: Sequence[ImuSample], sensor_yaml: dict[str, Any]) -> None:
+    t = ns([s.t_s for s in samples])
+    cols = np.array([np.concatenate([s.gyro_b_rad_s, s.accel_b_m_s2]) for s in samples]).reshape(-1, 6)
+    d = root / "mav0" / "imu0"
+    atomic_write_text(d / "data.csv", _csv(IMU_HEADER, t, cols))
+    _write_yaml(d / "sensor.yaml", sensor_yaml)
+
+
+def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) -> None:
+    t = ns([f.t_s for f in fixes])
+    cols = np.array(
+        [[f.lat_deg, f.lon_deg, f.height_m, *f.v_ned_m_s, f.h_acc_m, f.v_acc_m] for f in fixes], dtype=float
+    ).reshape(-1, 8)
+    buf = io.StringIO()
+    buf.write(GPS_HEADER + "\n")
+    for ti, c, f in zip(t, cols, fixes, strict=True):
+        buf.write(
+            f"{ti},{c[0]:.10f},{c[1]:.10f},{c[2]:.4f},{c[3]:.4f},{c[4]:.4f},{c[5]:.4f},"
+            f"{c[6]:.4f},{c[7]:.4f},{int(f.num_sats)},{f.speed_acc_m_s:.4f}\n"
+        )
+    d = root / "mav0" / "gps0"
+    atomic_write_text(d / "data.csv", buf.getvalue())
+    _write_yaml(d / "sensor.yaml", sensor_yaml)
+
+
+def write_baro(root: Path, samples: Sequence[BaroSample], sensor_yaml: dict[str, Any]) -> None:
+    t = ns([s.t_s for s in samples])
+    cols = np.array([[s.pressure_pa, s.temperature_k] for s in samples], dtype=float).reshape(-1, 2)
+    d = root / "mav0" / "baro0"
+    atomic_write_text(d / "data.csv", _csv(BARO_HEADER, t, cols, fmt="%.4f"))
+    _write_yaml(d / "sensor.yaml", sensor_yaml)
+
+
+def write_ground_truth(root: Path, gt: GroundTruthTrack, sensor_yaml: dict[str, Any]) -> None:
+    q = so3.quat_xyzw_from_R(gt.R_wb).reshape(-1, 4)
+    cols = np.column_stack(
+        [gt.p_wb_m, q[:, 3], q[:, :3], gt.v_w_m_s, gt.b_g_rad_s, gt.b_a_m_s2, gt.omega_b_rad_s, gt.f_b_m_s2]
+    )
+    d = root / "mav0" / "state_groundtruth_estimate0"
+    atomic_write_text(d / "data.csv", _csv(GT_HEADER, ns(gt.t_s), cols))
+    meta = dict(sensor_yaml)
+    meta["origin"] = {
+        "lat_deg": float(gt.origin_lat_deg),
+        "lon_deg": float(gt.origin_lon_deg),
+        "height_m": float(gt.origin_height_m),
+    }
+    _write_yaml(d / "sensor.yaml", meta)
+
+
+def write_relative_poses(root: Path, folder: str, poses: Sequence[RelativePose], sensor_yaml: dict[str, Any]) -> None:
+    """Relative pose measurements (e.g. the ideal VO) as ``mav0/<folder>/data.csv``."""
+    iu = np.triu_indices(6)
+    rows = [np.concatenate([p.p_c0c1_m, so3.quat_xyzw_from_R(p.R_c0c1), p.cov[iu]]) for p in poses]
+    cols = np.array(rows, dtype=float).reshape(-1, 3 + 4 + 21)
+    buf = io.StringIO()
+    buf.write(VO_HEADER + "\n")
+    for p, c in zip(poses, cols, strict=True):
+        buf.write(f"{ns(p.t_from_s)},{ns(p.t_to_s)}," + ",".join(f"{v:.9e}" for v in c) + "\n")
+    d = root / "mav0" / folder
+    atomic_write_text(d / "data.csv", buf.getvalue())
+    _write_yaml(d / "sensor.yaml", sensor_yaml)
+
+
+def write_camera_index(root: Path, cam: str, times_s: np.ndarray, sensor_yaml: dict[str, Any]) -> None:
+    """``cam0``/``cam1`` ``data.csv`` (frame times and file names) and ``sensor.yaml``."""
+    t = ns(times_s)
+    text = CAM_HEADER + "\n" + "".join(f"{ti},{ti}.png\n" for ti in t)
+    d = root / "mav0" / cam
+    atomic_write_text(d / "data.csv", text)
+    _write_yaml(d / "sensor.yaml", sensor_yaml)
+
+
+# ----------------------------------------------------------------------------------------------- reading
+
+
+@dataclass(frozen=True)
+class Dataset:
+    """A dataset folder read back as records."""
+
+    root: Path
+    imu: list[ImuSample]
+    gps: list[GpsFix]
+    baro: list[BaroSample]
+    ground_truth: GroundTruthTrack
+    ideal_vo: list[RelativePose]
+    camera_times_s: np.ndarray
+    sensor_yaml: dict[str, dict[str, Any]]
+
+
+def _load_csv(path: Path, ncols: int) -> np.ndarray:
+    if not path.is_file():
+        raise DatasetError(f"{path}: missing")
+    data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float)
+    if data.size == 0:
+        return np.zeros((0, ncols))
+    if data.shape[1] != ncols:
+        raise DatasetError(f"{path}: expected {ncols} columns, found {data.shape[1]}")
+    return data
+
+
+def _t_s(path: Path) -> np.ndarray:
+    """Integer-exact timestamps (first column) in seconds."""
+    with path.open() as f:
+        t_ns = [int(line.split(",", 1)[0]) for line in f if line.strip() and not line.startswith("#")]
+    return np.asarray(t_ns, dtype=np.int64) / 1e9
+
+
+def _yaml(path: Path) -> dict[str, Any]:
+    if not path.is_file():
+        return {}
+    return yaml.safe_load(path.read_text()) or {}
+
+
+def read_dataset(root: str | Path) -> Dataset:
+    """Read every stream of a dataset folder written by this module."""
+    root = Path(root)
+    m = root / "mav0"
+    if not m.is_dir():
+        raise DatasetError(f"{root}: not a dataset folder (no mav0/)")
+    sensors = {d.name: _yaml(d / "sensor.yaml") for d in sorted(m.iterdir()) if d.is_dir()}
+
+    imu_d = _load_csv(m / "imu0" / "data.csv", 7)
+    imu_t = _t_s(m / "imu0" / "data.csv")
+    imu = [ImuSample(float(t), r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t, imu_d, strict=True)]
+
+    gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
+    gps_d = _load_csv(m / "gps0" / "data.csv", 11)
+    gps_t = _t_s(m / "gps0" / "data.csv")
+    gps = [
+        GpsFix(float(t), float(t) + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
+        for t, r in zip(gps_t, gps_d, strict=True)
+    ]
+
+    baro_latency = float(sensors.get("baro0", {}).get("latency_s", 0.0))
+    baro_d = _load_csv(m / "baro0" / "data.csv", 3)
+    baro_t = _t_s(m / "baro0" / "data.csv")
+    baro = [BaroSample(float(t), float(t) + baro_latency, r[1], r[2]) for t, r in zip(baro_t, baro_d, strict=True)]
+
+    gt_path = m / "state_groundtruth_estimate0" / "data.csv"
+    g = _load_csv(gt_path, 23)
+    q_xyzw = np.column_stack([g[:, 5:8], g[:, 4]])
+    origin = sensors.get("state_groundtruth_estimate0", {}).get("origin", {})
+    gt = GroundTruthTrack(
+        t_s=_t_s(gt_path),
+        p_wb_m=g[:, 1:4],
+        R_wb=so3.R_from_quat_xyzw(q_xyzw).reshape(-1, 3, 3),
+        v_w_m_s=g[:, 8:11],
+        omega_b_rad_s=g[:, 17:20],
+        f_b_m_s2=g[:, 20:23],
+        b_g_rad_s=g[:, 11:14],
+        b_a_m_s2=g[:, 14:17],
+        origin_lat_deg=float(origin.get("lat_deg", 0.0)),
+        origin_lon_deg=float(origin.get("lon_deg", 0.0)),
+        origin_height_m=float(origin.get("height_m", 0.0)),
+    )
+
+    ideal_vo: list[RelativePose] = []
+    vo_path = m / "ideal_vo0" / "data.csv"
+    if vo_path.is_file():
+        iu = np.triu_indices(6)
+        with vo_path.open() as f:
+            for line in f:
+                if line.startswith("#") or not line.strip():
+                    continue
+                parts = line.strip().split(",")
+                t0, t1 = int(parts[0]) / 1e9, int(parts[1]) / 1e9
+                v = np.array(parts[2:], dtype=float)
+                cov = np.zeros((6, 6))
+                cov[iu] = v[7:]
+                cov = cov + np.triu(cov, 1).T
+                ideal_vo.append(RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, mode="ideal"))
+
+    cam_csv = m / "cam0" / "data.csv"
+    cam_t = _t_s(cam_csv) if cam_csv.is_file() else np.zeros(0)
+    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors)
