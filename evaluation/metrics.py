@@ -84,24 +84,26 @@ def rpe_pairs(p_ref_m: np.ndarray, delta_m: float, rel_tol: float = 0.1) -> tupl
     return i[ok], j[ok]
 
 
-def rpe_translation_m(a: Associated, delta_m: float, rel_tol: float = 0.1) -> np.ndarray:
-    """Translation norm of E = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j) per pair (TUM RGB-D / evo RPE), metres."""
+def rpe_translation_m(a: Associated, delta_m: float, rel_tol: float = 0.1) -> tuple[np.ndarray, np.ndarray]:
+    """Per pair of :func:`rpe_pairs`: translation norm of E = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j) (TUM RGB-D / evo
+    RPE; Q truth, P estimate) and the pair's reference path distance, both in metres."""
     i, j = rpe_pairs(a.p_gt_m, delta_m, rel_tol)
     t_est = np.einsum("nki,nk->ni", a.R_est[i], a.p_est_m[j] - a.p_est_m[i])
     t_gt = np.einsum("nki,nk->ni", a.R_gt[i], a.p_gt_m[j] - a.p_gt_m[i])
-    return np.linalg.norm(t_est - t_gt, axis=1)  # the rotation R_gt,rel^T preserves the norm
+    d = accumulated_distance(a.p_gt_m)
+    return np.linalg.norm(t_est - t_gt, axis=1), d[j] - d[i]  # R_gt,rel^T in E preserves the norm
 
 
 def rpe_drift(a: Associated, lengths_m: Iterable[float], rel_tol: float = 0.1) -> list[dict]:
-    """Per segment length: pairs, mean drift (translation error / length, %), RMSE of the error (m)."""
+    """Per segment length: pairs, mean drift (error / the pair's path distance, %), error RMSE (m)."""
     out = []
     for length in lengths_m:
-        e = rpe_translation_m(a, length, rel_tol)
+        e, dist = rpe_translation_m(a, length, rel_tol)
         out.append(
             {
                 "length_m": float(length),
                 "n_pairs": int(e.size),
-                "drift_pct_mean": float(np.mean(e) / length * 100.0) if e.size else None,
+                "drift_pct_mean": float(np.mean(e / dist) * 100.0) if e.size else None,
                 "error_rmse_m": float(np.sqrt(np.mean(e**2))) if e.size else None,
             }
         )
