@@ -1,0 +1,98 @@
+"""Accuracy gates over the metrics of a run (what CI and the runner's exit code check).
+
+A gate reads one number from ``variants[variant]["windows"][window]`` by a dotted path (``rmse_m.x``),
+or the ratio of that number to the same number of another variant (``ratio_to``), and compares it with
+``threshold``: ``comparison="max"`` passes when value <= threshold, ``"min"`` when value >= threshold.
+Example, "ekf_no_vo horizontally at least 5x worse than ekf in the outage"::
+
+    Gate("ekf_no_vo", "gps_outage", "rmse_horizontal_m", 5.0, comparison="min", ratio_to="ekf")
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from measurements.config import ConfigError, load
+
+
+class GateError(ValueError):
+    """A gate that names a variant, window or metric the run does not have."""
+
+
+@dataclass(frozen=True, slots=True)
+class Gate:
+    variant: str
+    window: str
+    metric: str  # dotted path into the window dict, e.g. "rmse_m.x"
+    threshold: float
+    comparison: Literal["max", "min"] = field(default="max", metadata={"choices": ("max", "min")})
+    ratio_to: str | None = None  # value = metric(variant) / metric(ratio_to)
+
+
+def load_gates(data: Any, path: str = "gates") -> list[Gate]:
+    """Gates from a YAML list of mappings; errors name the entry (``gates[2].comparison: ...``)."""
+    if not isinstance(data, list):
+        raise ConfigError(f"{path}: expected a list of gates, got {type(data).__name__}")
+    return [load(Gate, g, f"{path}[{i}]") for i, g in enumerate(data)]
+
+
+def _lookup(variants: Mapping[str, Mapping], variant: str, window: str, metric: str) -> float | None:
+    if variant not in variants:
+        raise GateError(f"gate variant {variant!r}: not in this run; variants: {', '.join(sorted(variants))}")
+    windows = variants[variant].get("windows", {})
+    if window not in windows:
+        raise GateError(f"gate window {window!r}: not scored for {variant}; windows: {', '.join(sorted(windows))}")
+    node: Any = windows[window]
+    for i, key in enumerate(metric.split(".")):
+        if not isinstance(node, Mapping) or key not in node:
+            here = ".".join(metric.split(".")[:i]) or "<window>"
+            keys = ", ".join(sorted(node)) if isinstance(node, Mapping) else "none (not a mapping)"
+            raise GateError(f"gate metric {metric!r}: no key {key!r} under {here} of {variant}/{window}; keys: {keys}")
+        node = node[key]
+    if node is None:
+        return None
+    if isinstance(node, bool) or not isinstance(node, int | float):
+        raise GateError(f"gate metric {metric!r} of {variant}/{window} is not a number: {node!r}")
+    return float(node)
+
+
+def evaluate_gate(variants: Mapping[str, Mapping], gate: Gate) -> dict:
+    """One gate's result: variant, window, metric, value, threshold, passed (+ comparison, ratio_to, message)."""
+    value = _lookup(variants, gate.variant, gate.window, gate.metric)
+    if gate.ratio_to is not None and value is not None:
+        other = _lookup(variants, gate.ratio_to, gate.window, gate.metric)
+        value = None if other is None or other == 0.0 else value / other
+    available = value is not None and math.isfinite(value)
+    passed = available and (value <= gate.threshold if gate.comparison == "max" else value >= gate.threshold)
+    result = {
+        "variant": gate.variant,
+        "window": gate.window,
+        "metric": gate.metric,
+        "value": value if available else None,
+        "threshold": gate.threshold,
+        "passed": bool(passed),
+        "comparison": gate.comparison,
+    }
+    if gate.ratio_to is not None:
+        result["ratio_to"] = gate.ratio_to
+    result["message"] = format_gate(result)
+    return result
+
+
+def check_gates(variants: Mapping[str, Mapping], gates: Iterable[Gate]) -> list[dict]:
+    """Results of every gate, in order (``variants`` as in metrics.json: name -> {"windows": ...})."""
+    return [evaluate_gate(variants, g) for g in gates]
+
+
+def format_gate(result: Mapping) -> str:
+    """``PASS ekf/gps_outage rmse_m.x = 3.1 <= 3.6`` or ``FAIL ... = 4.2, needs <= 3.6``."""
+    quantity = result["metric"] + (f" / {result['ratio_to']}" if result.get("ratio_to") else "")
+    op = "<=" if result.get("comparison", "max") == "max" else ">="
+    value = "n/a (not available)" if result["value"] is None else f"{result['value']:.4g}"
+    where = f"{result['variant']}/{result['window']} {quantity} = {value}"
+    if result["passed"]:
+        return f"PASS {where} {op} {result['threshold']:.4g}"
+    return f"FAIL {where}, needs {op} {result['threshold']:.4g}"

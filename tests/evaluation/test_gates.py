@@ -1,0 +1,76 @@
+"""Gates: pass/fail in both directions, ratio gates, messages, unknown names, YAML loading."""
+
+from __future__ import annotations
+
+import pytest
+
+from evaluation.gates import Gate, GateError, check_gates, format_gate, load_gates
+from measurements.config import ConfigError
+
+VARIANTS = {
+    "ekf": {"windows": {"gps_outage": {"rmse_m": {"x": 3.1, "y": 2.0, "z": 0.5}, "rmse_horizontal_m": 4.0}}},
+    "ekf_no_vo": {"windows": {"gps_outage": {"rmse_m": {"x": 50.0, "y": 9.0, "z": 0.6}, "rmse_horizontal_m": 60.0}}},
+    "vo_only": {"windows": {"gps_outage": {"rmse_m": {"x": 1.0, "y": 1.0, "z": 1.0}, "nees_pos_mean": None}}},
+}
+
+
+def test_max_gate_pass_and_fail() -> None:
+    ok, bad = check_gates(
+        VARIANTS, [Gate("ekf", "gps_outage", "rmse_m.x", 3.6), Gate("ekf", "gps_outage", "rmse_m.x", 3.0)]
+    )
+    assert {k: ok[k] for k in ("variant", "window", "metric", "value", "threshold", "passed")} == {
+        "variant": "ekf",
+        "window": "gps_outage",
+        "metric": "rmse_m.x",
+        "value": 3.1,
+        "threshold": 3.6,
+        "passed": True,
+    }
+    assert not bad["passed"]
+    assert bad["message"] == "FAIL ekf/gps_outage rmse_m.x = 3.1, needs <= 3"
+    assert ok["message"] == "PASS ekf/gps_outage rmse_m.x = 3.1 <= 3.6"
+
+
+def test_ratio_gate_min() -> None:
+    g = Gate("ekf_no_vo", "gps_outage", "rmse_horizontal_m", 5.0, comparison="min", ratio_to="ekf")
+    (r,) = check_gates(VARIANTS, [g])
+    assert r["value"] == pytest.approx(15.0) and r["passed"] and r["ratio_to"] == "ekf"
+    assert "rmse_horizontal_m / ekf = 15 >= 5" in r["message"]
+    (r,) = check_gates(VARIANTS, [Gate("ekf_no_vo", "gps_outage", "rmse_m.z", 5.0, "min", "ekf")])
+    assert not r["passed"] and "needs >= 5" in r["message"]
+
+
+def test_missing_value_fails_with_not_available() -> None:
+    (r,) = check_gates(VARIANTS, [Gate("vo_only", "gps_outage", "nees_pos_mean", 5.0)])
+    assert r["value"] is None and not r["passed"] and "not available" in format_gate(r)
+
+
+@pytest.mark.parametrize(
+    ("gate", "match"),
+    [
+        (Gate("ekf_ideal_vo", "gps_outage", "rmse_m.x", 1.0), "variant 'ekf_ideal_vo'.*variants: ekf, ekf_no_vo"),
+        (Gate("ekf", "gps_outage_2", "rmse_m.x", 1.0), "window 'gps_outage_2'.*windows: gps_outage"),
+        (Gate("ekf", "gps_outage", "rmse_m.w", 1.0), "no key 'w' under rmse_m.*keys: x, y, z"),
+        (Gate("ekf", "gps_outage", "rmse_m", 1.0), "not a number"),
+    ],
+)
+def test_unknown_names_are_clear_errors(gate: Gate, match: str) -> None:
+    with pytest.raises(GateError, match=match):
+        check_gates(VARIANTS, [gate])
+
+
+def test_load_gates_from_yaml_dicts() -> None:
+    gates = load_gates(
+        [
+            {"variant": "ekf", "window": "gps_outage", "metric": "rmse_m.x", "threshold": 3.6},
+            {"variant": "ekf_no_vo", "window": "full", "metric": "ate_rmse_m", "threshold": 5}
+            | {"comparison": "min", "ratio_to": "ekf"},
+        ]
+    )
+    assert gates[1] == Gate("ekf_no_vo", "full", "ate_rmse_m", 5.0, "min", "ekf")
+    with pytest.raises(ConfigError, match=r"gates\[0\].comparison: 'less'"):
+        load_gates([{"variant": "ekf", "window": "full", "metric": "x", "threshold": 1, "comparison": "less"}])
+    with pytest.raises(ConfigError, match=r"gates\[0\].thresh: unknown key"):
+        load_gates([{"variant": "ekf", "window": "full", "metric": "x", "thresh": 1}])
+    with pytest.raises(ConfigError, match="expected a list"):
+        load_gates({"variant": "ekf"})
