@@ -1,0 +1,162 @@
+"""Motion-only pose tracking with the IMU-integral constraint (paper Sec. 3.5, Eq. 8-14).
+
+Levenberg-Marquardt on the Eq. 14 chart of the camera-from-map pose, vectorised over features.
+Each feature contributes the three stereo reprojection rows of Eq. 12 (left u, v and right u; the right
+row is dropped where the stereo match failed), whitened by sigma_px and, where the map point carries a
+covariance, by that covariance mapped into pixels (a deviation from Eq. 8 that lets not-yet-converged
+long-range points constrain rotation without corrupting translation). A Huber kernel bounds outliers.
+The prior term is Eq. 8's (1 - w)||I_imu - (R, t)||^2, whitened by the prior's covariance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose
+from measurements import so3
+
+_MIN_DEPTH_M = 0.1
+
+
+@dataclass(frozen=True, slots=True)
+class PosePrior:
+    """Predicted camera-from-map pose (from the IMU integral) and its information over X = (dtheta, dt)."""
+
+    R_cm: np.ndarray
+    t_cm: np.ndarray
+    info: np.ndarray  # (6, 6)
+
+
+@dataclass(frozen=True, slots=True)
+class TrackingResult:
+    R_cm: np.ndarray
+    t_cm: np.ndarray
+    cov: np.ndarray  # (6, 6) over X = (dtheta, dt), from the visual information only (prior excluded)
+    inliers: np.ndarray  # (N,) bool
+    nis: np.ndarray  # (N,) whitened squared reprojection error at the solution
+    variance_factor: float  # a-posteriori variance of unit weight used to scale cov
+    iterations: int
+
+
+@dataclass(frozen=True, slots=True)
+class TrackingParams:
+    sigma_px: float
+    huber_k: float
+    reprojection_weight: float  # the paper's w in Eq. 8
+    max_iterations: int
+    min_variance_factor: float
+
+
+def apply_update(R: np.ndarray, t: np.ndarray, dX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 14: R <- exp(dtheta) R, t <- exp(dtheta) t + dt."""
+    dR = so3.exp(dX[:3])
+    return dR @ R, dR @ t + dX[3:]
+
+
+def prior_residual(R: np.ndarray, t: np.ndarray, prior: PosePrior) -> np.ndarray:
+    """I_imu - (R, t) in the Eq. 14 chart: the X with (R, t) = exp-update(prior, X). Jacobian ~ I (Eq. 10)."""
+    dR = R @ prior.R_cm.T
+    return np.concatenate([so3.log(dR), t - dR @ prior.t_cm])
+
+
+def whitening(
+    cam: StereoCamera,
+    P_c: np.ndarray,
+    R_cm: np.ndarray,
+    has_right: np.ndarray,
+    sigma_px: float,
+    cov_P_m: np.ndarray | None,
+) -> np.ndarray:
+    """(N, 3, 3) L^-1 with L L^T = sigma_px^2 I + J_P cov_P J_P^T; rows of missing right matches zeroed."""
+    n = P_c.shape[0]
+    S = np.broadcast_to(sigma_px**2 * np.eye(3), (n, 3, 3)).copy()
+    if cov_P_m is not None:
+        J = residual_jacobian_point(cam, P_c, R_cm)
+        S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
+    S[~has_right, 2, :2] = 0.0
+    S[~has_right, :2, 2] = 0.0
+    L_inv = np.linalg.inv(np.linalg.cholesky(S))
+    L_inv[~has_right, 2, :] = 0.0
+    return L_inv
+
+
+def track_pose(
+    cam: StereoCamera,
+    P_m: np.ndarray,
+    obs: np.ndarray,
+    has_right: np.ndarray,
+    R0: np.ndarray,
+    t0: np.ndarray,
+    params: TrackingParams,
+    cov_P_m: np.ndarray | None = None,
+    prior: PosePrior | None = None,
+) -> TrackingResult:
+    """Minimise Eq. 8 over the camera-from-map pose, starting from (R0, t0).
+
+    ``P_m`` (N, 3) map points, ``obs`` (N, 3) measured (u_l, v_l, u_r), ``has_right`` (N,) whether u_r is
+    valid, ``cov_P_m`` optional (N, 3, 3) point covariances in the map frame.
+    """
+    w = params.reprojection_weight if prior is not None else 1.0
+    dof = np.where(has_right, 3, 2)
+    L_inv = whitening(cam, P_m @ R0.T + t0, R0, has_right, params.sigma_px, cov_P_m)
+    k = params.huber_k
+
+    def evaluate(R: np.ndarray, t: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        P_c = P_m @ R.T + t
+        front = P_c[:, 2] > _MIN_DEPTH_M
+        P_c[~front, 2] = _MIN_DEPTH_M
+        e = obs - cam.project(P_c)
+        e[~has_right, 2] = 0.0
+        r = np.einsum("nij,nj->ni", L_inv, e)
+        s = np.linalg.norm(r, axis=1)
+        rho = np.where(s <= k, s * s, 2.0 * k * s - k * k)
+        weight = np.where(s <= k, 1.0, k / np.maximum(s, 1e-12)) * front
+        cost = w * float(np.sum(rho * front) + 4.0 * k * k * np.sum(~front))
+        if prior is not None:
+            ep = prior_residual(R, t, prior)
+            cost += (1.0 - w) * float(ep @ prior.info @ ep)
+        return cost, r, weight, L_inv @ residual_jacobian_pose(cam, P_c), s * s * front + 1e6 * ~front
+
+    R, t = R0, t0
+    cost, r, weight, J, nis = evaluate(R, t)
+    lam = 1e-4
+    it = 0
+    for it in range(1, params.max_iterations + 1):  # noqa: B007
+        Jw = J * weight[:, None, None]
+        H = w * np.einsum("nki,nkj->ij", Jw, J)
+        g = w * np.einsum("nki,nk->i", Jw, r)
+        if prior is not None:
+            H += (1.0 - w) * prior.info
+            g += (1.0 - w) * prior.info @ prior_residual(R, t, prior)
+        improved = False
+        while lam < 1e8:
+            try:
+                dX = np.linalg.solve(H + lam * np.diag(np.diag(H) + 1e-9), -g)
+            except np.linalg.LinAlgError:
+                lam *= 10.0
+                continue
+            R_new, t_new = apply_update(R, t, dX)
+            new = evaluate(R_new, t_new)
+            if new[0] < cost:
+                R, t = so3.project(R_new), t_new
+                cost, r, weight, J, nis = new
+                lam = max(lam / 10.0, 1e-7)
+                improved = True
+                break
+            lam *= 10.0
+        if not improved or float(np.abs(dX).max()) < 1e-7:
+            break
+    gate = np.where(dof == 3, 7.815, 5.991)
+    inliers = nis < gate
+    J_in = J[inliers]
+    H_vis = np.einsum("nki,nkj->ij", J_in, J_in)
+    n_rows = int(dof[inliers].sum())
+    factor = float(nis[inliers].sum()) / max(n_rows - 6, 1)
+    factor = max(factor, params.min_variance_factor)
+    try:
+        cov = np.linalg.inv(H_vis + 1e-12 * np.eye(6)) * factor
+    except np.linalg.LinAlgError:
+        cov = np.full((6, 6), np.inf)
+    return TrackingResult(R, t, cov, inliers, nis, factor, it)
