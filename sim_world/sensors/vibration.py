@@ -3,7 +3,8 @@
 Each rotor i contributes sinusoids at integer multiples ``h`` of its rotation frequency (1x: imbalance, 2x:
 blade pass of a two-blade propeller), with phase h * integral(|Omega_i| dt) + psi, plus broadband noise. Every
 amplitude scales with (Omega_i / Omega_hover)^2 (aerodynamic and imbalance forces go with speed squared), so
-there is none while the rotors are stopped. The configured RMS is per axis, all rotors together, at hover.
+there is none while the rotors are stopped. The configured RMS is per axis, all rotors together, at hover;
+rotors at exactly equal speeds add coherently (random relative phases), so that RMS is then the expectation.
 The paper (Sec. 5.4) names this vibration as the cause of the fast drift without VO. Components above the
 physics Nyquist frequency fold at physics rate; keep the physics rate above twice the highest harmonic.
 """
