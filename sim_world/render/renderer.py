@@ -1,0 +1,144 @@
+"""Offscreen stereo rendering of the render world from a ground-truth IMU pose.
+
+Both eyes are drawn in one call (MuJoCo's side-by-side stereo with the camera's ``ipd`` = baseline): the
+rig's mocap body sits midway between the eyes, with MuJoCo's camera axes (x right, y up, looking along -z).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from measurements import StereoCalibration, StereoFrame
+from measurements.so3 import exp as so3_exp
+from measurements.so3 import quat_xyzw_from_R
+from sim_world.render.calibration import make_calibration
+from sim_world.render.config import CameraConfig, RenderWorldConfig
+from sim_world.render.gl import create_context
+from sim_world.render.sensor import SkyFill, expose, frame_rng
+from sim_world.render.world import GROUP_HIDDEN, GROUP_VISIBLE, ZFAR_M, ZNEAR_M, build_world
+from sim_world.terrain import Terrain
+
+R_CV_MJ = np.diag([1.0, -1.0, -1.0])  # MuJoCo camera axes (x right, y up, -z forward) in OpenCV camera axes
+
+
+class StereoRenderer:
+    """Renders rectified grayscale stereo pairs of ``terrain`` dressed by ``world_cfg``."""
+
+    def __init__(self, world_cfg: RenderWorldConfig, cam_cfg: CameraConfig, terrain: Terrain, seed: int) -> None:
+        self.world_cfg, self.cam_cfg, self.seed = world_cfg, cam_cfg, int(seed)
+        self.calib: StereoCalibration = make_calibration(cam_cfg)
+        self.world = build_world(world_cfg, cam_cfg, terrain)
+        W, H = cam_cfg.width_px, cam_cfg.height_px
+        self._gl = create_context(2 * W, H)
+        m = self.world.model
+        self._ctx = mujoco.MjrContext(m, mujoco.mjtFontScale.mjFONTSCALE_100)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._ctx)
+        self._ctx.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self._scene = mujoco.MjvScene(m, maxgeom=m.ngeom + 16)
+        self._scene.stereo = mujoco.mjtStereo.mjSTEREO_SIDEBYSIDE
+        self._opt = mujoco.MjvOption()
+        self._opt.geomgroup[:] = 0
+        self._opt.geomgroup[0] = self._opt.geomgroup[GROUP_VISIBLE] = 1
+        self._cam = mujoco.MjvCamera()
+        self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._cam.fixedcamid = self.world.camera_id
+        self._pert = mujoco.MjvPerturb()
+        self._rect = mujoco.MjrRect(0, 0, 2 * W, H)
+        self._rgb = np.empty((H, 2 * W, 3), np.uint8)
+        self._depth = np.empty((H, 2 * W), np.float32)
+        self._sky = SkyFill(world_cfg, self.calib.K, W, H)
+
+    def _pose_rig(self, p_w: np.ndarray, R_wb: np.ndarray) -> np.ndarray:
+        """Place the rig for IMU pose (p_w, R_wb); returns R_wc of the (left) camera."""
+        T_bc = self.calib.T_bc
+        R_wc = R_wb @ T_bc[:3, :3]
+        p_wc = p_w + R_wb @ T_bc[:3, 3]
+        p_rig = p_wc + 0.5 * self.calib.baseline_m * R_wc[:, 0]
+        w = self.world
+        q = quat_xyzw_from_R(R_wc @ R_CV_MJ)
+        w.data.mocap_pos[w.mocap_id] = p_rig
+        w.data.mocap_quat[w.mocap_id] = [q[3], q[0], q[1], q[2]]  # MuJoCo: w x y z
+        self._cull(p_rig, R_wc[:, 2])
+        mujoco.mj_kinematics(w.model, w.data)
+        mujoco.mj_camlight(w.model, w.data)
+        return R_wc
+
+    def _cull(self, p_w: np.ndarray, forward_w: np.ndarray) -> None:
+        """Hide object chunks beyond the cull distance or wholly behind the camera."""
+        w = self.world
+        rel = w.object_centres_m - p_w
+        far = np.linalg.norm(rel, axis=1) - w.object_radii_m > self.world_cfg.cull_distance_m
+        behind = rel @ forward_w < -w.object_radii_m
+        w.model.geom_group[w.object_geom_ids] = np.where(far | behind, GROUP_HIDDEN, GROUP_VISIBLE)
+
+    def _draw(self, with_depth: bool = False) -> None:
+        self._gl.make_current()
+        m, d = self.world.model, self.world.data
+        mujoco.mjv_updateScene(m, d, self._opt, self._pert, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
+        mujoco.mjr_render(self._rect, self._scene, self._ctx)
+        mujoco.mjr_readPixels(self._rgb, self._depth if with_depth else None, self._rect, self._ctx)
+
+    def render_clean(self, p_w: np.ndarray, R_wb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Noise-free (left, right) uint8 images with the sky filled in."""
+        R_wc = self._pose_rig(np.asarray(p_w, float), np.asarray(R_wb, float))
+        self._draw()
+        W = self.cam_cfg.width_px
+        img = self._rgb[::-1, :, 0]  # grey world: R = G = B; GL rows run bottom-up
+        left, right = self._sky.fill((img[:, :W], img[:, W:]), R_wc)
+        return left, right
+
+    def render(
+        self,
+        t_s: float,
+        p_w: np.ndarray,
+        R_wb: np.ndarray,
+        v_w_m_s: np.ndarray | None = None,
+        omega_b_rad_s: np.ndarray | None = None,
+    ) -> StereoFrame:
+        """The noisy stereo pair at camera time ``t_s`` for IMU pose (p_w, R_wb) (world ENU, body FRD).
+
+        With motion blur on (``blur_exposure_s`` > 0), the velocity and body rate are required: the image is
+        the mean of ``blur_samples`` renders over the exposure centred on ``t_s``.
+        """
+        cam = self.cam_cfg
+        if cam.blur_exposure_s > 0.0:
+            if v_w_m_s is None or omega_b_rad_s is None:
+                raise ValueError("motion blur (blur_exposure_s > 0) needs v_w_m_s and omega_b_rad_s")
+            offsets = (np.arange(cam.blur_samples) + 0.5) / cam.blur_samples - 0.5
+            acc = [np.zeros((cam.height_px, cam.width_px), np.float32) for _ in range(2)]
+            for dt in offsets * cam.blur_exposure_s:
+                pair = self.render_clean(p_w + dt * np.asarray(v_w_m_s), R_wb @ so3_exp(dt * np.asarray(omega_b_rad_s)))
+                for a, img in zip(acc, pair, strict=True):
+                    a += img
+            clean = [a / cam.blur_samples for a in acc]
+        else:
+            clean = list(self.render_clean(p_w, R_wb))
+        rng = frame_rng(self.seed, t_s)
+        left, right = (expose(img, cam, rng) for img in clean)
+        return StereoFrame(t_s=float(t_s), left=left, right=right, calib=self.calib)
+
+    def depth(self, p_w: np.ndarray, R_wb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(left, right) depth along each camera's optical axis z_c in metres; inf where nothing was drawn."""
+        self._pose_rig(np.asarray(p_w, float), np.asarray(R_wb, float))
+        self._draw(with_depth=True)
+        n, f = ZNEAR_M, ZFAR_M
+        d = self._depth[::-1].astype(np.float64)
+        z = (f * n / (f - n)) / (d + 0.5 * (f + n) / (f - n) - 0.5)  # reversed-Z buffer (1 = near, 0 = far)
+        z[d <= 0.0] = np.inf
+        W = self.cam_cfg.width_px
+        return z[:, :W], z[:, W:]
+
+    def close(self) -> None:
+        """Free the GL resources (also done when the renderer is garbage-collected)."""
+        if self._ctx is not None:
+            self._gl.make_current()
+            self._ctx.free()
+            self._ctx = None
+            self._gl.free()
+
+    def __enter__(self) -> StereoRenderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

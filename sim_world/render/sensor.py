@@ -1,0 +1,89 @@
+"""Image formation after rendering: sky fill, exposure variation, read plus shot noise, quantisation.
+
+Noise per pixel (grey levels DN): x = g * s + sqrt(read_noise_dn**2 + shot_gain_dn * g * s) * n, n ~ N(0, 1),
+with s the rendered radiance in DN, g the per-image exposure gain, g = 1 + exposure_jitter * N(0, 1), and n
+near-Gaussian (``unit_noise``); the result is rounded and saturated to 8 bits.
+Each frame draws from its own generator, spawned from the "cam" stream by the frame's nanosecond time, so any
+frame can be rendered alone, in any order, and repeats exactly.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from sim_world.render.config import CameraConfig, RenderWorldConfig
+from sim_world.rng import stream
+
+
+def frame_rng(seed: int, t_s: float) -> np.random.Generator:
+    """The noise generator of the frame at camera time ``t_s``."""
+    base = stream(seed, "cam").bit_generator.seed_seq
+    key = round(t_s * 1e9)
+    if key < 0:
+        raise ValueError(f"camera time must be >= 0 s, got t_s={t_s!r}")
+    child = np.random.SeedSequence(entropy=base.entropy, spawn_key=(*base.spawn_key, key))
+    return np.random.Generator(np.random.PCG64(child))
+
+
+class SkyFill:
+    """Sky grey for the pixels the renderer left empty, from each pixel ray's elevation.
+
+    The gradient is smooth, so it is evaluated on a coarse grid of precomputed rays and resized up.
+    """
+
+    _STEP_PX = 8
+
+    def __init__(self, world: RenderWorldConfig, K: np.ndarray, width_px: int, height_px: int) -> None:
+        st = self._STEP_PX
+        u, v = np.meshgrid(np.arange(0, width_px + st, st), np.arange(0, height_px + st, st))
+        x = ((u - K[0, 2]) / K[0, 0]).astype(np.float32)
+        y = ((v - K[1, 2]) / K[1, 1]).astype(np.float32)
+        inv_n = 1.0 / np.sqrt(x * x + y * y + 1.0)
+        self._rays_c = np.stack([x * inv_n, y * inv_n, inv_n])  # (3, h, w) unit rays in the camera frame
+        self._size = (width_px, height_px)
+        self._zenith, self._horizon = world.sky_zenith_dn, world.sky_horizon_dn
+
+    def sky_dn(self, R_wc: np.ndarray) -> np.ndarray:
+        """(H, W) uint8 sky grey for camera orientation R_wc (world ENU, z up)."""
+        sin_el = np.tensordot(R_wc[2, :].astype(np.float32), self._rays_c, axes=1)
+        coarse = self._horizon + (self._zenith - self._horizon) * np.sqrt(np.clip(sin_el, 0.0, 1.0))
+        st = self._STEP_PX
+        big = cv2.resize(coarse, (coarse.shape[1] * st, coarse.shape[0] * st), interpolation=cv2.INTER_LINEAR)
+        return big[: self._size[1], : self._size[0]].astype(np.uint8)
+
+    def fill(self, images: tuple[np.ndarray, ...], R_wc: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Replace empty (0) pixels of uint8 images of one orientation by the sky."""
+        sky = self.sky_dn(R_wc)
+        return tuple(np.where(img == 0, sky, img) for img in images)
+
+
+_IRWIN_HALL_STD = float(np.sqrt(4 * (256**2 - 1) / 12.0))
+
+
+def unit_noise(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
+    """Zero-mean unit-variance float32 noise: the sum of four uniform bytes (Irwin-Hall, near-Gaussian).
+
+    A quarter of the cost of ``standard_normal`` per pixel; tails end at 3.5 sigma.
+    """
+    n = int(np.prod(shape))
+    u = np.frombuffer(rng.bytes(4 * n), np.uint8).reshape(4, n)
+    s = cv2.add(cv2.add(u[0], u[1], dtype=cv2.CV_16U), cv2.add(u[2], u[3], dtype=cv2.CV_16U), dtype=cv2.CV_32F)
+    return ((s - np.float32(4 * 127.5)) * np.float32(1.0 / _IRWIN_HALL_STD)).reshape(shape)
+
+
+def expose(clean: np.ndarray, cam: CameraConfig, rng: np.random.Generator) -> np.ndarray:
+    """Noisy 8-bit image from a clean radiance image (uint8 or float32 DN)."""
+    gain = 1.0
+    if cam.exposure_jitter > 0.0:
+        gain = max(0.05, 1.0 + cam.exposure_jitter * float(rng.standard_normal()))
+    s = clean if gain == 1.0 else clean.astype(np.float32) * np.float32(gain)
+    if cam.read_noise_dn == 0.0 and cam.shot_gain_dn == 0.0:
+        return s if s.dtype == np.uint8 else cv2.add(s, 0.0, dtype=cv2.CV_8U)
+    if s.dtype == np.uint8:
+        lut = np.sqrt(cam.read_noise_dn**2 + cam.shot_gain_dn * np.arange(256)).astype(np.float32)
+        sigma = cv2.LUT(s, lut.reshape(1, 256))
+    else:
+        sigma = np.sqrt(np.float32(cam.read_noise_dn**2) + np.float32(cam.shot_gain_dn) * np.maximum(s, 0.0))
+    noise = cv2.multiply(sigma, unit_noise(rng, s.shape))
+    return cv2.add(s.astype(np.float32), noise, dtype=cv2.CV_8U)  # rounds and saturates
