@@ -8,12 +8,13 @@ velocities are rotated by ``R_n_w`` = (ENU at the take-off origin) -> (NED at th
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pymap3d
 
-from measurements import GroundTruthTrack
+from measurements import GpsFix, GroundTruthTrack
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,3 +75,12 @@ def ground_truth_in_nav(gt: GroundTruthTrack, nav_origin: tuple[float, float, fl
         R_nb=np.einsum("ij,njk->nik", R, gt.R_wb),
         v_n_m_s=np.asarray(gt.v_w_m_s) @ R.T,
     )
+
+
+def gps_fixes_in_nav(fixes: Sequence[GpsFix], nav_origin: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """GPS antenna fixes as (t_s (N,), p_n_m (N, 3)) in the nav frame with origin ``nav_origin``."""
+    if not fixes:
+        return np.zeros(0), np.zeros((0, 3))
+    lat, lon, h = (np.array([getattr(f, k) for f in fixes]) for k in ("lat_deg", "lon_deg", "height_m"))
+    n, e, d = pymap3d.geodetic2ned(lat, lon, h, *nav_origin)
+    return np.array([f.t_s for f in fixes]), np.column_stack([n, e, d])

@@ -6,8 +6,8 @@ import numpy as np
 import pymap3d
 import pytest
 
-from evaluation.frames import R_n_w, ground_truth_in_nav
-from measurements import GroundTruthTrack
+from evaluation.frames import R_n_w, gps_fixes_in_nav, ground_truth_in_nav
+from measurements import GpsFix, GroundTruthTrack
 from measurements.so3 import R_NED_ENU, R_from_euler_zyx
 
 ORIGIN = (47.3977, 8.5456, 488.0)
@@ -48,3 +48,12 @@ def test_bad_nav_origin_is_named() -> None:
     gt = _gt(np.zeros((1, 3)), np.eye(3)[None], np.zeros((1, 3)))
     with pytest.raises(ValueError, match="nav_origin"):
         ground_truth_in_nav(gt, (123.0, 8.0, 0.0))
+
+
+def test_gps_fixes_in_nav() -> None:
+    lat, lon, h = pymap3d.ned2geodetic(10.0, -20.0, -30.0, *ORIGIN)
+    fix = GpsFix(1.0, 1.1, lat, lon, h, np.zeros(3), 1.0, 2.0, 9)
+    t, p = gps_fixes_in_nav([fix, fix], ORIGIN)
+    np.testing.assert_allclose(t, [1.0, 1.0])
+    np.testing.assert_allclose(p, [[10.0, -20.0, -30.0]] * 2, atol=1e-6)
+    assert gps_fixes_in_nav([], ORIGIN)[1].shape == (0, 3)
