@@ -66,7 +66,7 @@ def residual_jacobian_point(cam: StereoCamera, P_c: np.ndarray, R_cm: np.ndarray
 
     ``R_cm`` is one (3, 3) rotation or an (N, 3, 3) stack (one per observation).
     """
-    return -np.einsum("nij,...jk->nik", cam.d_project_d_point(P_c), R_cm)
+    return -(cam.d_project_d_point(P_c) @ R_cm)
 
 
 def residual_jacobian_pose(cam: StereoCamera, P_c: np.ndarray) -> np.ndarray:

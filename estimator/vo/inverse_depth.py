@@ -113,3 +113,16 @@ def update(
         rho, var, ok = fuse(rho, var, rho_obs, var_obs, p.chi2_gate)
         n_acc += ok
     return rho, var, n_acc
+
+
+def ray_cov(P_0: np.ndarray, rho: np.ndarray, var: np.ndarray, R_mk: np.ndarray, lateral_var: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) map-frame covariance of a point on an anchor ray (a candidate, or a static-stereo point).
+
+    var(rho) along the ray plus ``lateral_var`` (m^2) across it; P_k = P_0 / rho, so dP_k/drho = -P_0 / rho^2.
+    With the static-stereo prior this is Eq. 1: sigma_z = z^2 sigma_d / (f_x B).
+    """
+    d = P_0 / rho[:, None] ** 2
+    cov_k = np.einsum("ni,nj->nij", d, d) * var[:, None, None]
+    cov_k[:, 0, 0] += lateral_var
+    cov_k[:, 1, 1] += lateral_var
+    return R_mk @ cov_k @ np.transpose(R_mk, (0, 2, 1))

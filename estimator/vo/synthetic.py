@@ -54,6 +54,17 @@ class PlanarScene:
     haze_m: float = 2000.0
     noise_grey: float = 1.5  # 1-sigma pixel noise
 
+    def _transmission(self, T_wc: np.ndarray) -> np.ndarray:
+        """(H, W) haze transmission exp(-distance / haze_m) of each pixel's ray to the ground (0: sky)."""
+        c = self.calib
+        u = (np.arange(c.width_px, dtype=np.float32) - c.cx_px) / c.fx_px
+        v = (np.arange(c.height_px, dtype=np.float32) - c.cy_px) / c.fy_px
+        R = T_wc[:3, :3].astype(np.float32)
+        d_z = u[None, :] * R[2, 0] + v[:, None] * R[2, 1] + R[2, 2]
+        ray_len = np.sqrt(1.0 + u[None, :] ** 2 + v[:, None] ** 2)
+        dist = float(T_wc[2, 3]) * ray_len / np.maximum(-d_z, 1e-6)
+        return np.where(d_z < -1e-6, np.exp(-dist / self.haze_m), 0.0).astype(np.float32)
+
     def render(self, T_wc: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """(H, W) uint8 image of the ground seen from camera pose ``T_wc`` (OpenCV camera in world ENU)."""
         c = self.calib
@@ -64,22 +75,13 @@ class PlanarScene:
         t_cw = -R_cw @ T_wc[:3, 3]
         A = np.array([[self.m_per_px, 0, 0], [0, self.m_per_px, 0], [0, 0, 1.0]])
         H_tex_to_img = K @ np.column_stack([R_cw[:, 0], R_cw[:, 1], t_cw]) @ A
-        tex = self.texture.astype(np.float32)
         img = cv2.warpPerspective(
-            tex, np.linalg.inv(H_tex_to_img), (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+            self.texture, np.linalg.inv(H_tex_to_img), (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
             borderMode=cv2.BORDER_WRAP,
         )  # fmt: skip
-        u, v = np.meshgrid(np.arange(w, dtype=np.float32), np.arange(h, dtype=np.float32))
-        K_inv = np.linalg.inv(K)
-        rays_c = np.stack([K_inv[0, 0] * u + K_inv[0, 2], K_inv[1, 1] * v + K_inv[1, 2]], axis=-1)
-        R_wc = T_wc[:3, :3].astype(np.float32)
-        d_z = rays_c[..., 0] * R_wc[2, 0] + rays_c[..., 1] * R_wc[2, 1] + R_wc[2, 2]
-        height = float(T_wc[2, 3])
-        hits = d_z < -1e-6
-        dist = np.where(hits, height / np.maximum(-d_z, 1e-6), np.inf) * np.sqrt(1.0 + (rays_c**2).sum(axis=-1))
-        tau = np.exp(-dist / self.haze_m)
+        img = cv2.resize(img, (c.width_px, c.height_px), interpolation=cv2.INTER_AREA).astype(np.float32)
+        tau = self._transmission(T_wc)
         img = img * tau + self.sky_grey * (1.0 - tau)
-        img = cv2.resize(img, (c.width_px, c.height_px), interpolation=cv2.INTER_AREA)
         img += rng.normal(0.0, self.noise_grey, img.shape).astype(np.float32)
         return np.clip(img + 0.5, 0, 255).astype(np.uint8)
 

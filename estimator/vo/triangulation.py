@@ -13,18 +13,6 @@ def stereo_depth_sigma(cam: StereoCamera, z_m: np.ndarray, sigma_d_px: float) ->
     return z_m**2 * sigma_d_px / (cam.fx_px * cam.baseline_m)
 
 
-def stereo_point_cov(cam: StereoCamera, P_c: np.ndarray, sigma_d_px: float, sigma_px: float) -> np.ndarray:
-    """(N, 3, 3) camera-frame covariance of static-stereo points: Eq. 1 along the ray, sigma_px across it."""
-    z = P_c[:, 2]
-    f = P_c / z[:, None]
-    sigma_z = stereo_depth_sigma(cam, z, sigma_d_px)
-    cov = np.einsum("ni,nj->nij", f, f) * (sigma_z**2)[:, None, None]
-    lateral = (z * sigma_px / cam.fx_px) ** 2
-    cov[:, 0, 0] += lateral
-    cov[:, 1, 1] += lateral
-    return cov
-
-
 def rays_from_stereo(cam: StereoCamera, T_mc: np.ndarray, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Left and right rays of stereo observations (u_l, v_l, u_r) from a camera at T_mc.
 

@@ -1,0 +1,59 @@
+"""VoConfig: every tunable of the long-range stereo VO, loadable with ``measurements.config.load``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+def _r(lo: float | None, hi: float | None = None) -> dict:
+    return {"range": (lo, hi)}
+
+
+@dataclass(frozen=True)
+class VoConfig:
+    """Long-range stereo VO (paper Sec. 3). ``long_range=False`` is the static-baseline-only variant.
+
+    Without the long-range mechanisms every new feature with at least ``static_min_disparity_px`` is
+    triangulated by the static baseline and treated as exact (ORB-SLAM2-like); there is no mode switch,
+    no inverse-depth filter, no multi-view triangulation and no map-point uncertainty in tracking.
+    """
+
+    long_range: bool = True
+    # features and matching
+    grid_cols: int = field(default=8, metadata=_r(1, 64))
+    grid_rows: int = field(default=6, metadata=_r(1, 64))
+    features_per_cell: int = field(default=6, metadata=_r(1, 100))
+    fast_threshold: int = field(default=12, metadata=_r(1, 255))
+    klt_window_px: int = field(default=21, metadata=_r(5, 61))
+    klt_levels: int = field(default=3, metadata=_r(0, 6))
+    search_radius_px: float = field(default=25.0, metadata=_r(1.0, None))  # guided search around the prediction
+    stereo_patch_radius_px: int = field(default=3, metadata=_r(1, 10))
+    max_disparity_px: float = field(default=64.0, metadata=_r(1.0, 300.0))
+    stereo_search_margin_px: float = field(default=3.0, metadata=_r(0.5, 50.0))  # around a tracked point's disparity
+    min_zncc: float = field(default=0.85, metadata=_r(-1.0, 1.0))
+    min_texture_grey: float = field(default=3.0, metadata=_r(0.0, None))
+    # pose tracking (Eq. 8-14)
+    sigma_px: float = field(default=0.5, metadata=_r(1e-3, None))  # reprojection 1-sigma
+    huber_k: float = field(default=2.45, metadata=_r(0.1, None))  # on the whitened residual norm
+    reprojection_weight: float = field(default=0.5, metadata=_r(0.0, 1.0))  # Eq. 8 w, in [0, 1)
+    lm_iterations: int = field(default=10, metadata=_r(1, 100))
+    min_variance_factor: float = field(default=1.0, metadata=_r(0.0, None))
+    min_inliers: int = field(default=15, metadata=_r(6, None))
+    # mode switch and keyframes (Sec. 3.1)
+    long_range_depth_ratio: float = field(default=100.0, metadata=_r(1.0, None))  # median depth / baseline
+    stereo_min_disparity_px: float = field(default=3.0, metadata=_r(0.0, None))  # direct triangulation, stereo mode
+    static_min_disparity_px: float = field(default=0.5, metadata=_r(0.0, None))  # long_range=False
+    stereo_keyframe_interval: int = field(default=4, metadata=_r(1, None))
+    long_range_keyframe_parallax: float = field(default=0.03, metadata=_r(0.0, None))  # translation / median depth
+    max_keyframe_interval: int = field(default=30, metadata=_r(1, None))
+    keyframe_track_ratio: float = field(default=0.6, metadata=_r(0.0, 1.0))
+    window_keyframes: int = field(default=6, metadata=_r(2, 50))
+    max_landmarks: int = field(default=1500, metadata=_r(50, None))
+    # inverse-depth filter (Sec. 3.3) and multi-view triangulation (Sec. 3.2)
+    sigma_d_px: float = field(default=1.0, metadata=_r(1e-3, None))  # paper: sigma_d^2 = 1
+    sigma_u1_px: float = field(default=2.0, metadata=_r(1e-3, None))  # paper: sigma_u1^2 = 4
+    converged_rel_sigma: float = field(default=0.1, metadata=_r(1e-4, 1.0))  # sigma_rho / rho to join the map
+    min_rho_per_m: float = field(default=1e-4, metadata=_r(0.0, None))
+    max_epipolar_px: float = field(default=2.0, metadata=_r(0.1, None))
+    min_parallax_deg: float = field(default=1.0, metadata=_r(0.0, 90.0))
+    ba_iterations: int = field(default=3, metadata=_r(0, 50))
