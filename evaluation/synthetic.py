@@ -105,8 +105,11 @@ def gps_updates(t_s: np.ndarray, outages: list[tuple[float, float]], seed: int, 
 def synthetic_run(
     duration_s: float = 720.0, seed: int = 7, outages: list[tuple[float, float]] | None = None
 ) -> SyntheticRun:
-    """A run shaped like ``gps_outage_500s``: truth at 200 Hz, ``ekf`` and ``ekf_no_vo`` at 100 Hz."""
-    outages = [(500.0, duration_s)] if outages is None else outages
+    """A run shaped like ``gps_outage_500s``: truth at 200 Hz, ``ekf`` and ``ekf_no_vo`` at 100 Hz.
+
+    Default outage: the last 220/720 of the run (500 s to the end for 720 s), GPS never returns.
+    """
+    outages = [(duration_s * 500.0 / 720.0, duration_s)] if outages is None else outages
     gt = random_walk_track(duration_s, 200.0, seed)
     t_est = gt.t_s[::2]
     ekf = estimate_from_truth(gt, 100.0, outage_sigma(t_est, outages, 0.8, 0.01), seed + 1)

@@ -17,6 +17,7 @@ class ScoredRun:
     run: SyntheticRun
     windows: dict[str, tuple[float, float]]
     doc: dict
+    gates: list[Gate]
 
 
 GATES = [
@@ -39,4 +40,4 @@ def scored() -> ScoredRun:
         for name, est in run.estimates.items()
     }
     doc = build_metrics("gps_outage_500s", 7, 12.5, variants, check_gates(variants, GATES))
-    return ScoredRun(run, windows, doc)
+    return ScoredRun(run, windows, doc, GATES)

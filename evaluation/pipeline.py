@@ -1,0 +1,100 @@
+"""Score a run and write its folder (DESIGN.md §3): trajectories, metrics.json, report.md, plots, run.rrd.
+
+The scenario runner calls :func:`evaluate_run` with in-memory tracks; :func:`rescore_run` re-scores a run
+folder from its files alone (windows and gates are read back from its metrics.json; update records are
+not stored in files, so a re-scored report has no NIS statistics).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+import numpy as np
+
+from evaluation.align import Alignment
+from evaluation.frames import NavTrack
+from evaluation.gates import Gate, check_gates, load_gates
+from evaluation.metrics import score
+from evaluation.metrics_json import build_metrics, read_metrics_json, variant_entry, write_metrics_json
+from evaluation.plots import write_plots
+from evaluation.report import write_report
+from evaluation.trajectory_io import read_run, write_estimate, write_ground_truth
+from evaluation.visualization import write_rrd
+from measurements import EstimateTrack, RelativePose, StereoFrame, UpdateRecord
+
+DEFAULT_ALIGNMENT: dict[str, Alignment] = {"vo_only": "origin"}
+
+
+def evaluate_run(
+    out_dir: str | Path,
+    scenario: str,
+    seed: int,
+    wall_s: float,
+    gt: NavTrack,
+    estimates: Mapping[str, EstimateTrack],
+    windows: Mapping[str, tuple[float, float]],
+    gates: Iterable[Gate],
+    updates: Mapping[str, list[UpdateRecord]] | None = None,
+    timing: Mapping[str, Mapping[str, float | None]] | None = None,
+    alignments: Mapping[str, Alignment] | None = None,
+    write_trajectories: bool = True,
+    rrd: bool = False,
+    gps_fixes_n: tuple[np.ndarray, np.ndarray] | None = None,
+    frames: Iterable[StereoFrame] | None = None,
+    vo_info: Iterable[RelativePose] | None = None,
+) -> dict:
+    """Score every variant per window, check gates, write the run folder; returns the metrics.json document.
+
+    ``timing[variant]`` holds ``ekf_us_per_imu_median`` and ``vo_hz`` (missing: null). ``alignments``
+    defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav frame).
+    The runner's exit code is 0 when ``doc["passed"]``, else 1.
+    """
+    out_dir = Path(out_dir)
+    alignments = {**DEFAULT_ALIGNMENT, **(alignments or {})}
+    updates = updates or {}
+    timing = timing or {}
+    if write_trajectories:
+        write_ground_truth(out_dir, gt)
+        for name, est in estimates.items():
+            write_estimate(out_dir, name, est)
+    variants = {
+        name: variant_entry(
+            score(est, gt, windows, alignments.get(name, "none"), updates.get(name)), **dict(timing.get(name, {}))
+        )
+        for name, est in estimates.items()
+    }
+    doc = build_metrics(scenario, seed, wall_s, variants, check_gates(variants, gates))
+    write_metrics_json(out_dir / "metrics.json", doc)
+    plots = write_plots(out_dir / "plots", gt, estimates, windows, updates or None, alignments)
+    write_report(out_dir / "report.md", doc, plots)
+    if rrd:
+        write_rrd(out_dir / "run.rrd", gt, estimates, gps_fixes_n, updates, windows, frames, vo_info, None, alignments)
+    return doc
+
+
+def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dict:
+    """Re-score a run folder from its TUM and covariance files, with the windows and gates of its metrics.json."""
+    run_dir = Path(run_dir)
+    old = read_metrics_json(run_dir / "metrics.json")
+    first = next(iter(old["variants"].values()), None)
+    if first is None:
+        raise ValueError(f"{run_dir / 'metrics.json'}: no variants to take the windows from")
+    windows = {name: (w["t0"], w["t1"]) for name, w in first["windows"].items()}
+    if gates is None:
+        keys = ("variant", "window", "metric", "threshold", "comparison", "ratio_to")
+        gates = load_gates([{k: g[k] for k in keys if k in g} for g in old["gates"]], "metrics.json gates")
+    timing = {name: v["timing"] for name, v in old["variants"].items()}
+    gt, estimates = read_run(run_dir)
+    return evaluate_run(
+        run_dir,
+        old["scenario"],
+        old["seed"],
+        old["wall_s"],
+        gt,
+        estimates,
+        windows,
+        gates,
+        timing=timing,
+        write_trajectories=False,
+    )
