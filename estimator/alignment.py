@@ -1,0 +1,46 @@
+"""Initial state: roll and pitch from the IMU at rest (Sec. 5.2), heading from the config, position from
+the first GPS fix (the nav origin is that fix, so the IMU starts at -R t_bg), and P(0) of Eq. 30."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from estimator.config import InitConfig
+from estimator.state import IDX, NavState
+from measurements import so3
+
+
+def roll_pitch_from_specific_force(f_b: np.ndarray) -> tuple[float, float]:
+    """At rest f_b = -R^T g_n (FRD, NED): roll = atan2(-f_y, -f_z), pitch = atan2(f_x, |f_yz|)."""
+    fx, fy, fz = (float(v) for v in f_b)
+    return math.atan2(-fy, -fz), math.atan2(fx, math.hypot(fy, fz))
+
+
+def initial_state(
+    t_s: float,
+    gyro_mean_b: np.ndarray,
+    accel_mean_b: np.ndarray,
+    t_bg_m: np.ndarray,
+    h_acc_m: float,
+    cfg: InitConfig,
+) -> tuple[NavState, np.ndarray]:
+    """NavState at rest at ``t_s`` and its covariance P(0) (Eq. 30: the clone is the current pose)."""
+    roll, pitch = roll_pitch_from_specific_force(accel_mean_b)
+    yaw = math.radians(cfg.heading_deg + cfg.heading_error_deg)
+    R = so3.R_from_euler_zyx(roll, pitch, yaw)
+    p = -R @ t_bg_m
+    b_g = np.asarray(gyro_mean_b, float).copy() if cfg.gyro_bias_from_rest else np.zeros(3)
+    x = NavState(t_s, p, R, np.zeros(3), b_g, np.zeros(3), p.copy(), R.copy(), t_s, np.zeros(3))
+    P = np.zeros((IDX.dim, IDX.dim))
+    s_h = max(cfg.sigma_p_m, h_acc_m)
+    P[IDX.p, IDX.p] = np.diag([s_h**2, s_h**2, cfg.sigma_p_m**2])
+    rp, yw = math.radians(cfg.sigma_roll_pitch_deg), math.radians(cfg.sigma_yaw_deg)
+    P[IDX.theta, IDX.theta] = R.T @ np.diag([rp**2, rp**2, yw**2]) @ R  # nav-frame sigmas -> body (Remark 1)
+    P[IDX.v, IDX.v] = cfg.sigma_v_m_s**2 * np.eye(3)
+    P[IDX.bg, IDX.bg] = cfg.sigma_bg_rad_s**2 * np.eye(3)
+    P[IDX.ba, IDX.ba] = cfg.sigma_ba_m_s2**2 * np.eye(3)
+    P[IDX.clone, :] = P[IDX.pose, :]
+    P[:, IDX.clone] = P[:, IDX.pose]
+    return x, P

@@ -1,0 +1,117 @@
+"""Frozen EKF configuration (``EkfConfig``), loaded from YAML dicts with ``measurements.config.load``.
+
+IMU noise uses Kalibr names and units (continuous-time densities). Sigmas are 1-sigma. Angles in the
+config are in degrees where the key says ``_deg``, otherwise radians.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from measurements.config import ConfigError, load
+
+_POS = (0.0, None)
+_QUANTILE = (0.5, 0.999999)
+
+# Forward-looking camera: camera z (optical axis) = body x, camera x = body y, camera y = body z.
+_T_BC_FORWARD = ((0.0, 0.0, 1.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+
+Row4 = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class ImuNoiseConfig:
+    """IMU noise densities (Kalibr names) and the largest sample interval integrated in one step."""
+
+    gyroscope_noise_density: float = field(default=1.7e-4, metadata={"range": _POS})  # rad/s/sqrt(Hz)
+    gyroscope_random_walk: float = field(default=2.0e-5, metadata={"range": _POS})  # rad/s^2/sqrt(Hz)
+    accelerometer_noise_density: float = field(default=2.0e-3, metadata={"range": _POS})  # m/s^2/sqrt(Hz)
+    accelerometer_random_walk: float = field(default=3.0e-4, metadata={"range": _POS})  # m/s^3/sqrt(Hz)
+    max_dt_s: float = field(default=0.05, metadata={"range": (1e-4, None)})  # longer: an IMU gap, bridged
+    gravity_m_s2: float = field(default=9.80665, metadata={"range": (9.7, 9.9)})  # g_n = (0, 0, +g) in NED
+
+
+@dataclass(frozen=True)
+class InitConfig:
+    """Initial alignment (Sec. 5.2) and initial covariance sigmas (Eq. 30)."""
+
+    alignment_s: float = field(default=1.0, metadata={"range": (0.05, None)})  # IMU at rest used for roll/pitch
+    gyro_bias_from_rest: bool = True  # initial gyro bias = mean rate at rest
+    heading_deg: float = field(default=0.0, metadata={"range": (-360.0, 360.0)})  # initial yaw in NED
+    heading_error_deg: float = field(default=0.0, metadata={"range": (-180.0, 180.0)})  # added to heading_deg
+    sigma_p_m: float = field(default=0.5, metadata={"range": _POS})  # floor; horizontal uses max(., h_acc)
+    sigma_roll_pitch_deg: float = field(default=1.0, metadata={"range": _POS})
+    sigma_yaw_deg: float = field(default=5.0, metadata={"range": _POS})
+    sigma_v_m_s: float = field(default=0.1, metadata={"range": _POS})
+    sigma_bg_rad_s: float = field(default=2.0e-3, metadata={"range": _POS})
+    sigma_ba_m_s2: float = field(default=0.05, metadata={"range": _POS})
+
+
+@dataclass(frozen=True)
+class GpsConfig:
+    """GPS update (Eq. 39-40), its health model (Sec. 4.4) and the recovery policy after an outage."""
+
+    enabled: bool = True
+    t_bg_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # antenna in body FRD (the paper's t_ig)
+    gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
+    min_sats: int = field(default=4, metadata={"range": (0, None)})  # fewer: rejected ("gps_health")
+    good_sats: int = field(default=8, metadata={"range": (1, None)})  # fewer: sigmas inflated by good/num
+    sigma_pos_floor_m: float = field(default=0.3, metadata={"range": _POS})
+    sigma_vel_floor_m_s: float = field(default=0.05, metadata={"range": _POS})
+    recovery_rejections: int = field(default=5, metadata={"range": (0, None)})  # 0: no recovery reset
+    recovery_max_h_acc_m: float = field(default=5.0, metadata={"range": _POS})  # only trusted fixes count
+
+
+@dataclass(frozen=True)
+class BaroConfig:
+    """Barometer update (Eq. 41-42): height from ISA pressure relative to the first reading."""
+
+    enabled: bool = True
+    sigma_m: float = field(default=0.5, metadata={"range": _POS})
+    gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
+
+
+@dataclass(frozen=True)
+class VoConfig:
+    """VO update through the clone (Eq. 31-38) or, until ``pseudo_absolute_until_s``, pseudo-absolute."""
+
+    enabled: bool = True
+    vo_mode: Literal["relative", "pseudo_absolute"] = "relative"
+    pseudo_absolute_until_s: float = field(default=220.0, metadata={"range": (0.0, None)})
+    gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
+    T_bc: tuple[Row4, Row4, Row4, Row4] = _T_BC_FORWARD  # left camera pose in body (the paper's T_is)
+    clone_time_tol_s: float = field(default=1e-6, metadata={"range": _POS})
+
+
+@dataclass(frozen=True)
+class EkfConfig:
+    """Everything the stochastic-cloning EKF needs."""
+
+    imu: ImuNoiseConfig = field(default_factory=ImuNoiseConfig)
+    init: InitConfig = field(default_factory=InitConfig)
+    gps: GpsConfig = field(default_factory=GpsConfig)
+    baro: BaroConfig = field(default_factory=BaroConfig)
+    vo: VoConfig = field(default_factory=VoConfig)
+    buffer_s: float = field(default=2.0, metadata={"range": (2.0, 60.0)})  # ring buffer (Sec. 4.4, Fig. 8)
+    min_eigenvalue: float = field(default=1e-12, metadata={"range": (0.0, None)})  # SPD repair floor
+
+    def __post_init__(self) -> None:
+        T = np.asarray(self.vo.T_bc)
+        R = T[:3, :3]
+        rigid = np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) > 0
+        if not rigid or not np.allclose(T[3], [0, 0, 0, 1]):
+            raise ConfigError("vo.T_bc: not a rigid transform (rotation block must be orthonormal, last row 0 0 0 1)")
+
+
+def load_ekf_config(data: dict[str, Any] | None, path: str = "ekf") -> EkfConfig:
+    """``EkfConfig`` from a parsed YAML mapping (unknown keys rejected with their path)."""
+    try:
+        return load(EkfConfig, data, path)
+    except ConfigError as e:
+        msg = str(e)
+        if msg.startswith("vo.T_bc") and path:  # raised by __post_init__, which does not know the path
+            raise ConfigError(f"{path}.{msg}") from None
+        raise

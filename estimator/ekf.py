@@ -1,0 +1,400 @@
+"""The stochastic-cloning EKF (Sec. 4): a timeline of IMU steps with a ring buffer for delayed data.
+
+Every IMU sample makes a step (t0, t1] holding its pre-state; measurements and clones are events at their
+own measurement time inside a step. A measurement newer than the newest state waits until the IMU covers
+it; an older one (but inside the ``buffer_s`` ring buffer, Sec. 4.4, Fig. 8) is inserted into its step and
+all later steps are re-integrated, re-applying their events. Fusing late or in order therefore gives the
+same numbers. Update records are final when their step leaves the buffer.
+
+Input problems never stop the filter: each is rejected, recorded and counted in ``counters`` by
+``<sensor>_<reason>``; update outcomes are counted the same way (``gps_ok``, ``gps_chi2``, ...).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.stats import chi2
+
+from estimator import alignment
+from estimator.config import EkfConfig
+from estimator.state import NavState
+from estimator.state_helper import StateHelper, rejected
+from estimator.updates import frames
+from estimator.updates.baro import BaroReference, baro_height_m, update_baro
+from estimator.updates.gps import gps_observation, gps_sigmas, update_gps
+from estimator.updates.vo_pseudo_absolute import update_vo_pseudo_absolute
+from estimator.updates.vo_relative import predict_relative, update_vo_relative, vo_relative_jacobian
+from measurements import BaroSample, GpsFix, ImuSample, RelativePose, UpdateRecord
+
+_SYMMETRISE_EVERY = 100  # IMU steps between explicit symmetrisations of P during pure propagation
+_KIND_ORDER = {"gps": 0, "baro": 1, "vo": 2, "clone": 3}  # same-time events: absolute first, clone last
+
+
+@dataclass(slots=True)
+class _Event:
+    t_s: float
+    key: tuple[float, int, int]  # (time, kind order, arrival sequence)
+    kind: str
+    data: Any
+    record: UpdateRecord | None = None
+
+
+@dataclass(slots=True)
+class _Step:
+    t0: float
+    t1: float
+    gyro: np.ndarray
+    accel: np.ndarray
+    x0: NavState
+    P0: np.ndarray
+    symmetrise: bool
+    events: list[_Event] = field(default_factory=list)
+    x1: NavState | None = None
+    P1: np.ndarray | None = None
+
+
+def _finite(*values: Any) -> bool:
+    return all(np.isfinite(np.asarray(v, dtype=float)).all() for v in values)
+
+
+class Ekf:
+    """Feed records with ``process_imu`` / ``process_gps`` / ``process_baro`` / ``process_relative_pose``."""
+
+    def __init__(self, config: EkfConfig) -> None:
+        self.config = config
+        self.helper = StateHelper(config.imu, config.min_eigenvalue)
+        self.counters: dict[str, int] = {}
+        self.updates: list[UpdateRecord] = []  # final records (committed when their step leaves the buffer)
+        self.nav_origin: tuple[float, float, float] | None = None
+        self._gates = {
+            "gps": float(chi2.ppf(config.gps.gate_quantile, 4)),
+            "baro": float(chi2.ppf(config.baro.gate_quantile, 1)),
+            "vo": float(chi2.ppf(config.vo.gate_quantile, 6)),
+        }
+        T_bc = np.asarray(config.vo.T_bc, float)
+        self._R_bc, self._t_bc = T_bc[:3, :3], T_bc[:3, 3]
+        self._R_cb, self._t_cb = frames.inverse(self._R_bc, self._t_bc)
+        self._t_bg = np.asarray(config.gps.t_bg_m, float)
+        self._steps: list[_Step] = []
+        self._head = 0  # index of the oldest step still in the ring buffer
+        self._pending: list[_Event] = []
+        self._seq = 0
+        self._last_t: dict[str, float] = {}
+        self._align: list[tuple[float, np.ndarray, np.ndarray]] = []
+        self._init_fix: GpsFix | None = None
+        self._x: NavState | None = None
+        self._P: np.ndarray | None = None
+        self._baro_ref: BaroReference | None = None
+        self._baro_align: list[float] = []
+        self._n_steps = 0
+
+    # ---- public state -------------------------------------------------------------------------------
+
+    @property
+    def initialized(self) -> bool:
+        return self._x is not None
+
+    @property
+    def state(self) -> NavState:
+        """The newest state (raises before initialisation)."""
+        if self._x is None:
+            raise RuntimeError("EKF not initialised yet: it needs alignment_s of IMU at rest and a GPS fix")
+        return self._x
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """The newest 21x21 error-state covariance."""
+        if self._P is None:
+            raise RuntimeError("EKF not initialised yet")
+        return self._P
+
+    def count(self, key: str, n: int = 1) -> None:
+        self.counters[key] = self.counters.get(key, 0) + n
+
+    # ---- inputs -------------------------------------------------------------------------------------
+
+    def process_imu(self, s: ImuSample) -> None:
+        """Propagate to ``s.t_s`` with the sample (Eq. 18, 29); fuse pending events that it covers."""
+        gyro = np.asarray(s.gyro_b_rad_s, dtype=float)
+        accel = np.asarray(s.accel_b_m_s2, dtype=float)
+        if gyro.shape != (3,) or accel.shape != (3,) or not _finite(s.t_s, gyro, accel):
+            self.count("imu_nan")
+            return
+        if not self._in_order("imu", s.t_s):
+            return
+        if self._x is None:
+            self._align.append((s.t_s, gyro, accel))
+            self._try_initialise()
+            return
+        dt = s.t_s - self._x.t_s
+        if dt > self.config.imu.max_dt_s:
+            self.count("imu_gap")  # bridged in sub-steps with this sample held (zero-order hold)
+        self._n_steps += 1
+        step = _Step(self._x.t_s, s.t_s, gyro, accel, self._x, self._P, self._n_steps % _SYMMETRISE_EVERY == 0)
+        n_due = 0
+        while n_due < len(self._pending) and self._pending[n_due].t_s <= s.t_s:
+            n_due += 1
+        step.events, self._pending = self._pending[:n_due], self._pending[n_due:]
+        self._execute(step)
+        self._steps.append(step)
+        self._x, self._P = step.x1, step.P1
+        self._trim()
+
+    def process_gps(self, fix: GpsFix) -> None:
+        """Queue a GPS update (Eq. 39-40) at ``fix.t_s``; the first fix sets the nav origin."""
+        if not _finite(fix.t_s, fix.lat_deg, fix.lon_deg, fix.height_m, fix.v_ned_m_s, fix.h_acc_m, fix.speed_acc_m_s):
+            self._reject("gps", fix.t_s, "nan")
+            return
+        if np.shape(fix.v_ned_m_s) != (3,) or fix.h_acc_m <= 0 or fix.speed_acc_m_s <= 0 or abs(fix.lat_deg) > 90:
+            self._reject("gps", fix.t_s, "invalid")
+            return
+        if not self._in_order("gps", fix.t_s):
+            return
+        if self.nav_origin is None:
+            self.nav_origin = (float(fix.lat_deg), float(fix.lon_deg), float(fix.height_m))
+        if self._x is None:
+            self._init_fix = self._init_fix or fix
+            self._try_initialise()
+            return
+        if not self.config.gps.enabled:
+            self.count("gps_disabled")
+            return
+        sigmas = gps_sigmas(fix, self.config.gps)
+        if sigmas is None:
+            self._reject("gps", fix.t_s, "gps_health")
+            return
+        self._add_event("gps", fix.t_s, gps_observation(fix, self.nav_origin, sigmas, self.config.gps))
+
+    def process_baro(self, b: BaroSample) -> None:
+        """Queue a barometer update (Eq. 41-42).
+
+        The reference is the mean height of the readings during the at-rest alignment (the first reading
+        after initialisation if there were none), matched to the initial -p_d.
+        """
+        if not _finite(b.t_s, b.pressure_pa, b.temperature_k):
+            self._reject("baro", b.t_s, "nan")
+            return
+        if b.pressure_pa <= 0:
+            self._reject("baro", b.t_s, "invalid")
+            return
+        if not self._in_order("baro", b.t_s):
+            return
+        height = baro_height_m(b.pressure_pa)
+        if self._x is None:
+            self._baro_align.append(height)  # at rest: averaged into the reference at initialisation
+            return
+        if not self.config.baro.enabled:
+            self.count("baro_disabled")
+            return
+        if self._baro_ref is None:
+            self._baro_ref = BaroReference(height, -float(self._x.p_n[2]))
+        self._add_event("baro", b.t_s, height)
+
+    def process_relative_pose(self, rp: RelativePose) -> None:
+        """Queue a VO update through the clone (Eq. 31-38) at ``rp.t_to_s``, followed by a re-clone there."""
+        R, p, cov = (np.asarray(a, dtype=float) for a in (rp.R_c0c1, rp.p_c0c1_m, rp.cov))
+        reason = _relative_pose_problem(rp.t_from_s, rp.t_to_s, R, p, cov)
+        if reason is not None:
+            self._reject("vo", rp.t_to_s, reason)
+            self.clone_at(rp.t_to_s)
+            return
+        if not self._in_order("vo", rp.t_to_s):
+            return
+        if self._x is None:
+            self.count("vo_before_init")
+            return
+        if not self.config.vo.enabled:
+            self.count("vo_disabled")
+            self._add_event("clone", rp.t_to_s, None)
+            return
+        R_b, p_b, cov_b = frames.conjugate(self._R_bc, self._t_bc, R, p, cov)  # Eq. 36
+        self._add_event("vo", rp.t_to_s, (R_b, p_b, cov_b, rp.t_from_s))
+
+    def clone_at(self, t_s: float) -> None:
+        """Re-set the clone at a frame time that brought no VO measurement."""
+        if not _finite(t_s) or self._x is None:
+            self.count("clone_before_init" if self._x is None else "clone_nan")
+            return
+        self._add_event("clone", t_s, None)
+
+    def predict_relative_pose(self, t_from_s: float, t_to_s: float) -> RelativePose | None:
+        """IMU-integral prior for the VO: camera pose at t_to in the camera at t_from (the clone), with
+        covariance H P H^T (Eq. 34); None if the clone is not at ``t_from_s`` or the time is unknown."""
+        xp = self.state_at(t_to_s)
+        if xp is None:
+            return None
+        x, P = xp
+        if abs(x.t_clone_s - t_from_s) > self.config.vo.clone_time_tol_s:
+            return None
+        dR, dp = predict_relative(x)
+        H = vo_relative_jacobian(x, np.zeros(3))
+        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, dp, H @ P @ H.T)
+        return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior")
+
+    def state_at(self, t_s: float) -> tuple[NavState, np.ndarray] | None:
+        """(x, P) at ``t_s``: re-integrated inside the buffer, extrapolated with the last sample beyond it."""
+        if self._x is None:
+            return None
+        if t_s >= self._x.t_s:
+            if not self._steps:
+                return self._x, self._P
+            last = self._steps[-1]
+            return self._span(self._x, self._P, last.gyro, last.accel, self._x.t_s, t_s)
+        i = self._step_index(t_s)
+        if i is None:
+            return None
+        return self._execute(self._steps[i], t_stop=t_s)
+
+    def flush(self) -> None:
+        """Commit every record still in the buffer; count events that the IMU never reached."""
+        for step in self._steps[self._head :]:
+            self._commit(step)
+        self._steps, self._head = [], 0
+        for ev in self._pending:
+            self._reject(ev.kind, ev.t_s, "unprocessed")
+        self._pending = []
+
+    # ---- internals ----------------------------------------------------------------------------------
+
+    def _try_initialise(self) -> None:
+        """Initialise at rest once alignment_s of IMU and a GPS fix are there (Sec. 5.2)."""
+        if self._init_fix is None or not self._align:
+            return
+        t_first, t_last = self._align[0][0], self._align[-1][0]
+        if t_last - t_first < self.config.init.alignment_s:
+            return
+        window = [a for a in self._align if a[0] - t_first <= self.config.init.alignment_s]
+        gyro = np.mean([a[1] for a in window], axis=0)
+        accel = np.mean([a[2] for a in window], axis=0)
+        self._x, self._P = alignment.initial_state(
+            t_last, gyro, accel, self._t_bg, self._init_fix.h_acc_m, self.config.init
+        )
+        self._align = []
+        if self._baro_align:
+            self._baro_ref = BaroReference(float(np.mean(self._baro_align)), -float(self._x.p_n[2]))
+
+    def _in_order(self, sensor: str, t_s: float) -> bool:
+        last = self._last_t.get(sensor)
+        if last is not None and t_s <= last:
+            self._reject(sensor, t_s, "duplicate" if t_s == last else "out_of_order")
+            return False
+        self._last_t[sensor] = t_s
+        return True
+
+    def _reject(self, sensor: str, t_s: float, reason: str) -> None:
+        self.count(f"{sensor}_{reason}")
+        if sensor != "imu":
+            self.updates.append(rejected(sensor, float(t_s), reason))
+
+    def _add_event(self, kind: str, t_s: float, data: Any) -> None:
+        self._seq += 1
+        ev = _Event(t_s, (t_s, _KIND_ORDER[kind], self._seq), kind, data)
+        if t_s > self._x.t_s:
+            bisect.insort(self._pending, ev, key=lambda e: e.key)
+            return
+        i = self._step_index(t_s)
+        if i is None:
+            self._reject(kind, t_s, "too_old")
+            return
+        bisect.insort(self._steps[i].events, ev, key=lambda e: e.key)
+        self._replay(i)
+
+    def _step_index(self, t_s: float) -> int | None:
+        """Index of the buffered step with t0 < t_s <= t1, or None if older than the buffer."""
+        steps = self._steps
+        if len(steps) == self._head or t_s <= steps[self._head].t0:
+            return None
+        return bisect.bisect_left(steps, t_s, lo=self._head, key=lambda s: s.t1)
+
+    def _replay(self, i: int) -> None:
+        """Re-execute step i and re-integrate every later step (Fig. 8)."""
+        steps = self._steps
+        self._execute(steps[i])
+        for j in range(i + 1, len(steps)):
+            steps[j].x0, steps[j].P0 = steps[j - 1].x1, steps[j - 1].P1
+            self._execute(steps[j])
+        self.count("reintegrated_steps", len(steps) - i)
+        self._x, self._P = steps[-1].x1, steps[-1].P1
+
+    def _execute(self, step: _Step, t_stop: float | None = None) -> tuple[NavState, np.ndarray]:
+        """Propagate through the step, applying its events at their times; store x1, P1 unless ``t_stop``."""
+        x, P, t = step.x0, step.P0, step.t0
+        for ev in step.events:
+            if t_stop is not None and ev.t_s > t_stop:
+                break
+            x, P = self._span(x, P, step.gyro, step.accel, t, ev.t_s)
+            t = ev.t_s
+            x, P, rec = self._apply(ev, x, P)
+            if t_stop is None:
+                ev.record = rec
+        end = step.t1 if t_stop is None else t_stop
+        x, P = self._span(x, P, step.gyro, step.accel, t, end)
+        if t_stop is None:
+            if step.symmetrise:
+                P = 0.5 * (P + P.T)
+            step.x1, step.P1 = x, P
+        return x, P
+
+    def _span(
+        self, x: NavState, P: np.ndarray, gyro: np.ndarray, accel: np.ndarray, t0: float, t1: float
+    ) -> tuple[NavState, np.ndarray]:
+        """Propagate from t0 to t1 with one held sample, in sub-steps of at most ``imu.max_dt_s``."""
+        dt = t1 - t0
+        if dt <= 0.0:
+            return x, P
+        n = max(1, math.ceil(dt / self.config.imu.max_dt_s - 1e-9))
+        for _ in range(n):
+            x, P = self.helper.propagate(x, P, gyro, accel, dt / n)
+        return x._replace(t_s=t1), P
+
+    def _apply(self, ev: _Event, x: NavState, P: np.ndarray) -> tuple[NavState, np.ndarray, UpdateRecord | None]:
+        cfg, helper = self.config, self.helper
+        if ev.kind == "gps":
+            return update_gps(helper, x, P, ev.data, cfg.gps, self._gates["gps"])
+        if ev.kind == "baro":
+            return update_baro(helper, x, P, ev.data, self._baro_ref, cfg.baro.sigma_m, ev.t_s, self._gates["baro"])
+        if ev.kind == "clone":
+            return (*helper.clone(x, P), None)
+        R_b, p_b, cov_b, t_from = ev.data
+        if abs(x.t_clone_s - t_from) > cfg.vo.clone_time_tol_s:
+            rec = rejected("vo", ev.t_s, "clone_mismatch", 6, self._gates["vo"])
+        else:
+            pseudo = cfg.vo.vo_mode == "pseudo_absolute" and ev.t_s <= cfg.vo.pseudo_absolute_until_s
+            update = update_vo_pseudo_absolute if pseudo else update_vo_relative
+            x, P, rec = update(helper, x, P, R_b, p_b, cov_b, ev.t_s, self._gates["vo"])
+        return (*helper.clone(x, P), rec)
+
+    def _trim(self) -> None:
+        """Drop (and commit) the steps that fell out of the ring buffer."""
+        steps, t_new = self._steps, self._x.t_s
+        while self._head < len(steps) and t_new - steps[self._head].t1 > self.config.buffer_s:
+            self._commit(steps[self._head])
+            steps[self._head] = None  # type: ignore[call-overload]  # release memory; never read again
+            self._head += 1
+        if self._head > 4096:
+            del steps[: self._head]
+            self._head = 0
+
+    def _commit(self, step: _Step) -> None:
+        for ev in step.events:
+            if ev.record is not None:
+                self.updates.append(ev.record)
+                self.count(f"{ev.record.sensor}_{ev.record.reason}")
+
+
+def _relative_pose_problem(t_from: float, t_to: float, R: np.ndarray, p: np.ndarray, cov: np.ndarray) -> str | None:
+    """Why a relative-pose record is unusable, or None."""
+    if R.shape != (3, 3) or p.shape != (3,) or cov.shape != (6, 6) or not _finite(t_from, t_to, R, p, cov):
+        return "nan"
+    if not t_from < t_to:
+        return "bad_interval"
+    if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) <= 0:
+        return "bad_rotation"
+    if not np.allclose(cov, cov.T, atol=1e-12 + 1e-9 * np.abs(cov).max()) or np.linalg.eigvalsh(cov)[0] <= 0:
+        return "bad_cov"
+    return None

@@ -1,0 +1,173 @@
+"""``run_estimator``: records in arrival order -> EKF -> an IMU-rate ``EstimateTrack`` and the update log."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from estimator.config import EkfConfig
+from estimator.ekf import Ekf
+from estimator.odometry import FrameOdometry
+from estimator.state import IDX
+from measurements import (
+    BaroSample,
+    EstimateTrack,
+    GpsFix,
+    ImuSample,
+    Measurement,
+    RelativePose,
+    StereoFrame,
+    UpdateRecord,
+)
+
+
+@dataclass(frozen=True)
+class EstimatorResult:
+    """The estimate (nav frame NED, origin ``nav_origin`` = first GPS fix (lat_deg, lon_deg, height_m))."""
+
+    track: EstimateTrack
+    updates: list[UpdateRecord]  # final records, sorted by measurement time
+    counters: dict[str, int]  # rejections and update outcomes by "<sensor>_<reason>", IMU gaps, re-integration
+    timing: dict[str, float]  # see run_estimator
+    nav_origin: tuple[float, float, float] | None
+    P_diag: np.ndarray  # (N, 21) diagonal of the error-state covariance per track sample (order of IDX)
+
+
+class _TrackLog:
+    """Collects the newest state after every IMU sample."""
+
+    def __init__(self) -> None:
+        self.t: list[float] = []
+        self.p: list[np.ndarray] = []
+        self.R: list[np.ndarray] = []
+        self.v_b: list[np.ndarray] = []
+        self.bg: list[np.ndarray] = []
+        self.ba: list[np.ndarray] = []
+        self.Pp: list[np.ndarray] = []
+        self.Pd: list[np.ndarray] = []
+
+    def add(self, ekf: Ekf) -> None:
+        x, P = ekf.state, ekf.covariance
+        self.t.append(x.t_s)
+        self.p.append(x.p_n)
+        self.R.append(x.R_nb)
+        self.v_b.append(x.v_b)
+        self.bg.append(x.b_g)
+        self.ba.append(x.b_a)
+        self.Pp.append(P[IDX.p, IDX.p].copy())
+        self.Pd.append(P.diagonal().copy())
+
+    def track(self) -> tuple[EstimateTrack, np.ndarray]:
+        if not self.t:
+            z3, z33 = np.zeros((0, 3)), np.zeros((0, 3, 3))
+            return EstimateTrack(np.zeros(0), z3, z33, z3, z33, z3, z3), np.zeros((0, IDX.dim))
+        R = np.array(self.R)
+        v_n = np.einsum("nij,nj->ni", R, np.array(self.v_b))
+        track = EstimateTrack(
+            np.array(self.t), np.array(self.p), R, v_n, np.array(self.Pp), np.array(self.bg), np.array(self.ba)
+        )
+        return track, np.array(self.Pd)
+
+
+def run_estimator(
+    records: Iterable[Measurement],
+    config: EkfConfig,
+    odometry: FrameOdometry | None = None,
+    progress: bool = False,
+) -> EstimatorResult:
+    """Run the EKF over ``records`` (arrival order; IMU by t_s).
+
+    ImuSample -> propagate; GpsFix, BaroSample -> updates (delayed path when older than the newest state);
+    RelativePose -> VO update at t_to_s, then clone there; StereoFrame -> with an ``odometry`` only:
+    ``prior = ekf.predict_relative_pose(t_prev, t_frame)``, ``meas = odometry.process(frame, prior)``, VO
+    update, and the clone re-set at every frame time (so the VO's previous frame is the clone time).
+
+    ``timing`` (µs unless named _ms): ``imu_us_median`` (propagation of one sample),
+    ``us_per_imu_median`` / ``us_per_imu_mean`` (all EKF work incl. updates and re-integration per IMU
+    sample, median over 1 s windows / overall), ``<sensor>_update_us_median`` (one record incl. its
+    re-integration), ``vo_ms_per_frame_median`` (odometry.process), ``wall_s``.
+    """
+    ekf = Ekf(config)
+    log = _TrackLog()
+    cost: dict[str, list[float]] = {"imu": [], "gps": [], "baro": [], "vo": [], "frame": []}
+    t_imu: list[float] = []
+    t_other: list[tuple[float, float]] = []  # (data time, seconds) of non-IMU EKF work
+    prev_frame_t: float | None = None
+    clock = time.perf_counter
+    wall0 = clock()
+    for rec in tqdm(records, disable=not progress, unit="rec", mininterval=1.0):
+        t0 = clock()
+        if isinstance(rec, ImuSample):
+            ekf.process_imu(rec)
+            cost["imu"].append(clock() - t0)
+            t_imu.append(rec.t_s)
+            if ekf.initialized:
+                log.add(ekf)
+            continue
+        if isinstance(rec, GpsFix):
+            ekf.process_gps(rec)
+            sensor = "gps"
+        elif isinstance(rec, BaroSample):
+            ekf.process_baro(rec)
+            sensor = "baro"
+        elif isinstance(rec, RelativePose):
+            ekf.process_relative_pose(rec)
+            sensor = "vo"
+        elif isinstance(rec, StereoFrame):
+            if odometry is None:
+                ekf.count("frame_ignored_no_odometry")
+                continue
+            prior = ekf.predict_relative_pose(prev_frame_t, rec.t_s) if prev_frame_t is not None else None
+            t_vo = clock()
+            meas = odometry.process(rec, prior)
+            cost["frame"].append(clock() - t_vo)
+            t0 += clock() - t_vo  # EKF time only
+            if meas is not None:
+                ekf.process_relative_pose(meas)
+            if meas is None or meas.t_to_s != rec.t_s:
+                ekf.clone_at(rec.t_s)
+            prev_frame_t = rec.t_s
+            sensor = "vo"
+        else:
+            ekf.count("unknown_record")
+            continue
+        dt = clock() - t0
+        cost[sensor].append(dt)
+        t_other.append((getattr(rec, "t_s", np.nan) if not isinstance(rec, RelativePose) else rec.t_to_s, dt))
+    ekf.flush()
+    ekf.counters["covariance_repairs"] = ekf.helper.repairs
+    track, P_diag = log.track()
+    updates = sorted(ekf.updates, key=lambda u: u.t_s)
+    timing = _timing(cost, t_imu, t_other, clock() - wall0)
+    return EstimatorResult(track, updates, dict(sorted(ekf.counters.items())), timing, ekf.nav_origin, P_diag)
+
+
+def _timing(
+    cost: dict[str, list[float]], t_imu: list[float], t_other: list[tuple[float, float]], wall_s: float
+) -> dict[str, float]:
+    out: dict[str, float] = {"wall_s": wall_s}
+    imu = np.array(cost["imu"])
+    if imu.size:
+        out["imu_us_median"] = float(np.median(imu) * 1e6)
+        # Amortised: all EKF work within each second of data time, per IMU sample of that second.
+        t = np.array(t_imu)
+        sec = np.floor(t - t[0]).astype(int)
+        work = np.bincount(sec, weights=imu)
+        n = np.bincount(sec)
+        if t_other:
+            to, co = np.array(t_other).T
+            so = np.clip(np.floor(to - t[0]).astype(int), 0, sec[-1])
+            work += np.bincount(so[np.isfinite(to)], weights=co[np.isfinite(to)], minlength=work.size)
+        ok = n > 0
+        out["us_per_imu_median"] = float(np.median(work[ok] / n[ok]) * 1e6)
+        out["us_per_imu_mean"] = float(work.sum() / n.sum() * 1e6)
+    for sensor in ("gps", "baro", "vo"):
+        if cost[sensor]:
+            out[f"{sensor}_update_us_median"] = float(np.median(cost[sensor]) * 1e6)
+    if cost["frame"]:
+        out["vo_ms_per_frame_median"] = float(np.median(cost["frame"]) * 1e3)
+    return out

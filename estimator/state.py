@@ -1,0 +1,83 @@
+"""The EKF state: nominal values (``NavState``) and the named error-state layout of Eq. 19, 20 and 26.
+
+Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``. Position ``p`` is the body (IMU)
+origin in nav (NED), ``dtheta`` the body-frame rotation error with R = R_hat exp([dtheta]x) (Eq. 20),
+``v_b`` the body-frame velocity (Eq. 19), ``dbg``/``dba`` the bias errors, ``p_l``/``dtheta_l`` the
+cloned delayed pose. Slice through ``IDX`` only, never with raw indices.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from measurements import so3
+
+
+class _Index:
+    """Named slices of the 21-dim error state (Eq. 26)."""
+
+    __slots__ = ()
+    p = slice(0, 3)
+    theta = slice(3, 6)
+    v = slice(6, 9)
+    bg = slice(9, 12)
+    ba = slice(12, 15)
+    p_l = slice(15, 18)
+    theta_l = slice(18, 21)
+    core = slice(0, 15)  # S of Eq. 19
+    clone = slice(15, 21)  # (p_l, dtheta_l)
+    pose = np.r_[0:6]  # (p, dtheta): the block that is cloned
+    dim = 21
+    core_dim = 15
+
+
+IDX = _Index()
+
+
+class NavState(NamedTuple):
+    """Nominal state at ``t_s`` (arrays are never modified in place: a new NavState per step)."""
+
+    t_s: float
+    p_n: np.ndarray  # (3,) IMU position in nav, m
+    R_nb: np.ndarray  # (3, 3) body -> nav
+    v_b: np.ndarray  # (3,) velocity in body, m/s
+    b_g: np.ndarray  # (3,) gyro bias estimate, rad/s
+    b_a: np.ndarray  # (3,) accelerometer bias estimate, m/s^2
+    p_l: np.ndarray  # (3,) cloned position
+    R_l: np.ndarray  # (3, 3) cloned attitude
+    t_clone_s: float  # time of the clone
+    omega_b: np.ndarray  # (3,) bias-corrected angular rate of the last IMU sample, rad/s
+    T_vo: tuple[np.ndarray, np.ndarray] | None = None  # (p_n, R_nb) of the pseudo-absolute VO chain
+    gps_rejections: int = 0  # consecutive chi-square rejections of trusted GPS fixes (recovery policy)
+
+    @property
+    def v_n(self) -> np.ndarray:
+        return self.R_nb @ self.v_b
+
+
+def retract(x: NavState, dx: np.ndarray) -> NavState:
+    """x [+] dx: additive for vectors, right-multiplied for rotations (Eq. 20); biases absorb their errors."""
+    return x._replace(
+        p_n=x.p_n + dx[IDX.p],
+        R_nb=x.R_nb @ so3.exp(dx[IDX.theta]),
+        v_b=x.v_b + dx[IDX.v],
+        b_g=x.b_g + dx[IDX.bg],
+        b_a=x.b_a + dx[IDX.ba],
+        p_l=x.p_l + dx[IDX.p_l],
+        R_l=x.R_l @ so3.exp(dx[IDX.theta_l]),
+    )
+
+
+def local(x: NavState, y: NavState) -> np.ndarray:
+    """y [-] x, the inverse of :func:`retract` (used by the numerical-Jacobian tests)."""
+    dx = np.empty(IDX.dim)
+    dx[IDX.p] = y.p_n - x.p_n
+    dx[IDX.theta] = so3.log(x.R_nb.T @ y.R_nb)
+    dx[IDX.v] = y.v_b - x.v_b
+    dx[IDX.bg] = y.b_g - x.b_g
+    dx[IDX.ba] = y.b_a - x.b_a
+    dx[IDX.p_l] = y.p_l - x.p_l
+    dx[IDX.theta_l] = so3.log(x.R_l.T @ y.R_l)
+    return dx

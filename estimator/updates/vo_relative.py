@@ -1,0 +1,63 @@
+"""VO relative-pose update through the clone (Eq. 31-35, Joseph form by the StateHelper, Eq. 38).
+
+Model (Eq. 31), body frame: dp = R_l^T (p - p_l), dR = R_l^T R. The measurement is the camera-frame
+relative pose turned into the body frame with T_bc (Eq. 36, ``frames.conjugate``), with its rotation
+noise right-multiplied: dR_vo = dR exp([n]x).
+
+Deviations from Eq. 33-35 (DESIGN.md §5, checked by the numerical-Jacobian tests):
+- Rotation residual r = log(dR_hat^T dR_vo) (Eq. 35, the right-hand form that matches the noise model).
+  Its exact Jacobian is J_r(-r)^-1 [I (dtheta), -dR_hat^T (dtheta_l)]; Eq. 33's (R_l^T R_hat, -I) is the
+  same residual expressed in the clone frame at r = 0.
+- Eq. 34's ``0_{3x12}`` / ``-I_{3x6}`` are read against the state order of Eq. 26: the translation row is
+  (R_l^T, 0, 0, 0, 0, -R_l^T, [R_l^T (p - p_l)]x) (Eq. 32).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from estimator.state import IDX, NavState
+from estimator.state_helper import MeasurementModel, StateHelper
+from measurements import UpdateRecord, so3
+
+
+def predict_relative(x: NavState) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 31 at the estimate: (dR = R_l^T R, dp = R_l^T (p - p_l)) from the clone to the current pose."""
+    return x.R_l.T @ x.R_nb, x.R_l.T @ (x.p_n - x.p_l)
+
+
+def vo_relative_jacobian(x: NavState, r_theta: np.ndarray) -> np.ndarray:
+    """H (6 x 21) of Eq. 32-34 (translation rows, rotation rows), exact at the rotation residual ``r_theta``."""
+    dR, dp = predict_relative(x)
+    H = np.zeros((6, IDX.dim))
+    H[0:3, IDX.p] = x.R_l.T
+    H[0:3, IDX.p_l] = -x.R_l.T
+    H[0:3, IDX.theta_l] = so3.skew(dp)
+    Jinv = so3.right_jacobian_inv(-r_theta)
+    H[3:6, IDX.theta] = Jinv
+    H[3:6, IDX.theta_l] = -Jinv @ dR.T
+    return H
+
+
+def vo_relative_model(
+    x: NavState, R_b0b1: np.ndarray, p_b0b1: np.ndarray, cov_b: np.ndarray, t_s: float, gate: float
+) -> MeasurementModel:
+    """Residual of Eq. 35 and H of Eq. 34 for a body-frame relative pose with covariance (trans, rot)."""
+    dR, dp = predict_relative(x)
+    r_theta = so3.log(dR.T @ R_b0b1)
+    r = np.concatenate([p_b0b1 - dp, r_theta])
+    return MeasurementModel("vo", t_s, r, vo_relative_jacobian(x, r_theta), cov_b, gate)
+
+
+def update_vo_relative(
+    helper: StateHelper,
+    x: NavState,
+    P: np.ndarray,
+    R_b0b1: np.ndarray,
+    p_b0b1: np.ndarray,
+    cov_b: np.ndarray,
+    t_s: float,
+    gate: float,
+) -> tuple[NavState, np.ndarray, UpdateRecord]:
+    """Gated relative update; the caller re-clones afterwards (Sec. 4.3)."""
+    return helper.update(x, P, vo_relative_model(x, R_b0b1, p_b0b1, cov_b, t_s, gate))
