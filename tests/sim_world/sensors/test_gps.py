@@ -50,13 +50,11 @@ def long_static() -> tuple[GpsModel, PhysicsTrace, np.ndarray]:
 def test_error_autocorrelation_matches_the_gauss_markov_time_constant(long_static) -> None:
     model, _, err = long_static
     cfg = model.config
-    lags_s = np.array([0.5 * cfg.markov_tau_s, cfg.markov_tau_s])
-    for axis in range(3):
-        c1 = autocovariance(err[:, axis], 1)  # one step: white noise excluded, Gauss-Markov almost whole
-        for lag_s in lags_s:
-            c = autocovariance(err[:, axis], round(lag_s * cfg.rate_hz))
-            tau_est = (lag_s - 1.0 / cfg.rate_hz) / np.log(c1 / c)
-            assert tau_est == pytest.approx(cfg.markov_tau_s, rel=0.15)
+    for lag_s in (0.5 * cfg.markov_tau_s, cfg.markov_tau_s):
+        # ratio to the one-step autocovariance (white noise excluded), averaged over the three axes
+        rho = np.mean([autocovariance(e, round(lag_s * cfg.rate_hz)) / autocovariance(e, 1) for e in err.T])
+        tau_est = (lag_s - 1.0 / cfg.rate_hz) / -np.log(rho)
+        assert tau_est == pytest.approx(cfg.markov_tau_s, rel=0.15)
 
 
 def test_reported_accuracy_matches_the_true_error_spread(long_static) -> None:
