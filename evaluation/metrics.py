@@ -186,7 +186,7 @@ def window_metrics(
     if w.t_s.size == 0:
         raise ValueError(f"window [{t0}, {t1}] s holds no estimate sample associated with ground truth")
     err = w.p_est_m - w.p_gt_m
-    has_cov = bool(np.all(np.linalg.eigvalsh(w.P_p_m2)[:, 0] > 0.0))
+    has_cov = bool(np.all(np.isfinite(w.P_p_m2)) and np.all(np.linalg.eigvalsh(w.P_p_m2)[:, 0] > 0.0))
     segments = rpe_drift(w, segment_lengths(float(accumulated_distance(w.p_gt_m)[-1]), segment_fractions))
     drifts = [s["drift_pct_mean"] for s in segments if s["drift_pct_mean"] is not None]
     out: dict = {

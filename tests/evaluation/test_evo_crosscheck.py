@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from evo.core import filters, sync
 from evo.core import metrics as evo_metrics
-from evo.core import sync
 from evo.core.trajectory import PoseTrajectory3D
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from evaluation.align import align, associate
 from evaluation.frames import NavTrack
-from evaluation.metrics import ate_rmse, rpe_translation_m
+from evaluation.metrics import ate_rmse, rpe_pairs, rpe_translation_m
 from evaluation.synthetic import estimate_from_truth, random_walk_track
 from measurements import EstimateTrack
 from measurements.so3 import R_from_euler_zyx
@@ -71,3 +73,19 @@ def test_rpe_matches_evo_all_pairs_from_reference(pair: tuple[NavTrack, Estimate
     assert ours.size == rpe.error.size
     np.testing.assert_allclose(ours, rpe.error, rtol=1e-9, atol=1e-12)
     assert np.sqrt(np.mean(ours**2)) == pytest.approx(rpe.get_statistic(evo_metrics.StatisticsType.rmse), rel=1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    steps=st.lists(st.sampled_from([0.0, 0.0, 0.5, 1.0, 1.5, 2.0]), min_size=2, max_size=60),
+    delta_m=st.floats(0.5, 20.0),
+    rel_tol=st.sampled_from([0.0, 0.05, 0.1, 0.5]),
+)
+def test_rpe_pairs_match_evo_filter_with_hovering(steps: list[float], delta_m: float, rel_tol: float) -> None:
+    # Zero steps (hover) make repeated path distances: the tie-breaking must match evo's argmin.
+    p = np.column_stack([np.cumsum([0.0, *steps]), np.zeros(len(steps) + 1), np.zeros(len(steps) + 1)])
+    T = np.tile(np.eye(4), (p.shape[0], 1, 1))
+    T[:, :3, 3] = p
+    expected = filters.filter_pairs_by_path(list(T), delta_m, delta_m * rel_tol, all_pairs=True)
+    i, j = rpe_pairs(p, delta_m, rel_tol)
+    assert list(zip(i.tolist(), j.tolist(), strict=True)) == expected

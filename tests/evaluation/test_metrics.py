@@ -165,3 +165,13 @@ def test_update_statistics() -> None:
     }
     assert s["baro"]["n"] == 1 and s["baro"]["rejected"] == {}
     assert list(s) == ["baro", "gps"]
+
+
+def test_nan_covariance_gives_none_and_scores_are_deterministic() -> None:
+    t, p, R = _straight()
+    P = np.broadcast_to(EYE, (t.size, 3, 3)).copy()
+    P[5] = np.nan
+    assert window_metrics(_assoc(t, p + 0.1, p, R, P), 0.0, 10.0)["nees_pos_mean"] is None
+    gt = random_walk_track(20.0, 200.0, seed=1)
+    est = estimate_from_truth(gt, 100.0, (1.0, 1.0, 1.0), seed=2)
+    assert score(est, gt, {"full": (0.0, 20.0)}) == score(est, gt, {"full": (0.0, 20.0)})
