@@ -3,5 +3,6 @@
 
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
+from estimator.vo.vo_only import VoTrajectory, gyro_prior, run_vo_only
 
-__all__ = ["LongRangeStereoVO", "VoConfig"]
+__all__ = ["LongRangeStereoVO", "VoConfig", "VoTrajectory", "gyro_prior", "run_vo_only"]

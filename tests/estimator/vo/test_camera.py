@@ -1,0 +1,54 @@
+"""Eq. 7 and Eq. 13 Jacobians against numerical derivatives through the Eq. 14 retraction."""
+
+import numpy as np
+
+from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose
+from estimator.vo.pose_tracking import apply_update
+from measurements import so3
+
+CAM = StereoCamera(327.0, 330.0, 319.5, 239.5, 0.41)
+
+
+def _points(rng: np.random.Generator, n: int = 20) -> np.ndarray:
+    return np.column_stack([rng.uniform(-8, 8, n), rng.uniform(-6, 6, n), rng.uniform(4, 60, n)])
+
+
+def _residual(P_m: np.ndarray, R: np.ndarray, t: np.ndarray, m: np.ndarray) -> np.ndarray:
+    return m - CAM.project(P_m @ R.T + t)
+
+
+def test_projection_matches_disparity_triangulation() -> None:
+    P_c = _points(np.random.default_rng(0))
+    uvr = CAM.project(P_c)
+    back = CAM.triangulate_disparity(uvr[:, :2], uvr[:, 0] - uvr[:, 2])
+    np.testing.assert_allclose(back, P_c, rtol=1e-10)
+
+
+def test_eq7_point_jacobian_numerical() -> None:
+    rng = np.random.default_rng(1)
+    R, t = so3.exp(rng.normal(0, 0.3, 3)), rng.normal(0, 1, 3)
+    P_m = (_points(rng) - t) @ R  # in front of the camera
+    m = CAM.project(P_m @ R.T + t) + rng.normal(0, 1, (len(P_m), 3))
+    J = residual_jacobian_point(CAM, P_m @ R.T + t, R)
+    h = 1e-6
+    for k in range(3):
+        d = np.zeros(3)
+        d[k] = h
+        num = (_residual(P_m + d, R, t, m) - _residual(P_m - d, R, t, m)) / (2 * h)
+        np.testing.assert_allclose(J[:, :, k], num, rtol=1e-5, atol=1e-6)
+
+
+def test_eq13_pose_jacobian_numerical() -> None:
+    rng = np.random.default_rng(2)
+    R, t = so3.exp(rng.normal(0, 0.3, 3)), rng.normal(0, 1, 3)
+    P_m = (_points(rng) - t) @ R
+    m = CAM.project(P_m @ R.T + t)
+    J = residual_jacobian_pose(CAM, P_m @ R.T + t)
+    h = 1e-6
+    for k in range(6):
+        dX = np.zeros(6)
+        dX[k] = h
+        Rp, tp = apply_update(R, t, dX)
+        Rm, tm = apply_update(R, t, -dX)
+        num = (_residual(P_m, Rp, tp, m) - _residual(P_m, Rm, tm, m)) / (2 * h)
+        np.testing.assert_allclose(J[:, :, k], num, rtol=1e-5, atol=1e-5)

@@ -1,0 +1,67 @@
+"""Motion-only LM (Eq. 8-14) on synthetic 3D points: accuracy, robustness, prior weight, honest covariance."""
+
+import numpy as np
+
+from estimator.vo.camera import StereoCamera
+from estimator.vo.pose_tracking import PosePrior, TrackingParams, apply_update, prior_residual, track_pose
+from measurements import so3
+
+CAM = StereoCamera(327.0, 327.0, 319.5, 239.5, 0.41)
+PARAMS = TrackingParams(sigma_px=0.5, huber_k=2.45, reprojection_weight=0.5, max_iterations=15, min_variance_factor=0.0)
+
+
+def _scene(rng: np.random.Generator, n: int = 150, z_max: float = 40.0):
+    R = so3.exp(rng.normal(0, 0.2, 3))
+    t = rng.normal(0, 1.0, 3)
+    P_c = np.column_stack([rng.uniform(-10, 10, n), rng.uniform(-7, 7, n), rng.uniform(5, z_max, n)])
+    P_m = (P_c - t) @ R
+    return R, t, P_m, CAM.project(P_c)
+
+
+def test_recovers_pose_from_perturbed_start_with_outliers() -> None:
+    rng = np.random.default_rng(0)
+    R, t, P_m, obs = _scene(rng)
+    obs = obs + rng.normal(0, 0.5, obs.shape)
+    obs[:15] += rng.uniform(20, 40, (15, 3))  # 10 % gross outliers
+    R0, t0 = apply_update(R, t, np.array([0.03, -0.02, 0.02, 0.3, -0.2, 0.25]))
+    res = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R0, t0, PARAMS)
+    assert np.linalg.norm(so3.log(res.R_cm @ R.T)) < 2e-3
+    assert np.linalg.norm(res.t_cm - t) < 0.05
+    assert not res.inliers[:15].any()
+    assert res.inliers[15:].mean() > 0.95
+
+
+def test_prior_weight_pulls_towards_prior() -> None:
+    rng = np.random.default_rng(1)
+    R, t, P_m, obs = _scene(rng, n=30)
+    obs = obs + rng.normal(0, 0.5, obs.shape)
+    R_p, t_p = apply_update(R, t, np.array([0.0, 0.0, 0.0, 0.5, 0.0, 0.0]))
+    prior = PosePrior(R_p, t_p, np.eye(6) * 1e4)
+    far = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, PARAMS, prior=None)
+    near = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, PARAMS, prior=prior)
+    assert np.linalg.norm(prior_residual(near.R_cm, near.t_cm, prior)) < np.linalg.norm(
+        prior_residual(far.R_cm, far.t_cm, prior)
+    )
+
+
+def test_covariance_is_consistent_monte_carlo() -> None:
+    """NEES of the solution over 60 noise draws has the chi-square(6) mean (6) within its spread."""
+    rng = np.random.default_rng(2)
+    R, t, P_m, clean = _scene(rng, n=60)
+    nees = []
+    for _ in range(60):
+        obs = clean + rng.normal(0, 0.5, clean.shape)
+        res = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, PARAMS)
+        e = np.concatenate([so3.log(res.R_cm @ R.T), res.t_cm - res.R_cm @ R.T @ t])
+        nees.append(e @ np.linalg.solve(res.cov, e))
+    assert 4.5 < np.mean(nees) < 7.5
+
+
+def test_missing_right_rows_are_ignored() -> None:
+    rng = np.random.default_rng(3)
+    R, t, P_m, obs = _scene(rng)
+    has_right = rng.random(len(obs)) > 0.5
+    obs = obs.copy()
+    obs[~has_right, 2] = 1e4  # garbage where no right match exists
+    res = track_pose(CAM, P_m, obs, has_right, R, t + 0.1, PARAMS)
+    assert np.linalg.norm(res.t_cm - t) < 1e-6
