@@ -26,7 +26,8 @@ class VibrationConfig:
 
     accel_rms_m_s2: float = field(default=1.0, metadata=_POS)
     gyro_rms_rad_s: float = field(default=0.02, metadata=_POS)
-    hover_rotor_speed_rad_s: float = field(default=500.0, metadata={"range": (1.0, None)})
+    # Hover speed of the harness quadrotor (2.5 kg, k_f = 1.3e-5 N s^2: sqrt(m g / (4 k_f)) = 687 rad/s).
+    hover_rotor_speed_rad_s: float = field(default=687.0, metadata={"range": (1.0, None)})
     harmonic_orders: tuple[int, ...] = (1, 2)  # multiples of the rotor rotation frequency
     harmonic_power_fractions: tuple[float, ...] = (0.6, 0.4)  # split of the tonal power between the orders
     broadband_power_fraction: float = field(default=0.3, metadata={"range": (0.0, 1.0)})

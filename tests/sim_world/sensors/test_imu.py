@@ -154,7 +154,7 @@ def test_vibration_peaks_at_rotor_harmonics_before_averaging() -> None:
 
 
 def test_vibration_scales_with_rotor_speed_squared_and_vanishes_when_stopped() -> None:
-    cfg = VibrationConfig(broadband_power_fraction=1.0)
+    cfg = VibrationConfig(broadband_power_fraction=1.0, hover_rotor_speed_rad_s=500.0)
     for speed, factor in [(0.0, 0.0), (250.0, 0.25), (500.0, 1.0), (1000.0, 4.0)]:
         trace = static_trace(10.0, 500.0, rotor_speed_rad_s=speed)
         _, accel = simulate_vibration(trace.rotor_speed_rad_s, trace.dt_s, cfg, stream(8, "imu"))
