@@ -29,6 +29,8 @@ class RenderWorldConfig:
     sky_zenith_dn: float = field(default=150.0, metadata={"range": (1.0, 255.0)})  # sky grey at the zenith
     sky_horizon_dn: float = field(default=225.0, metadata={"range": (1.0, 255.0)})  # and at the horizon
     cache_dir: str = ".cache/render"  # texture cache; "" disables it
+    markers_m: tuple[tuple[float, float, float], ...] = ()  # bright calibration spheres at world points (ENU)
+    marker_radius_m: float = field(default=0.15, metadata={"range": (0.001, 100.0)})
 
 
 @dataclass(frozen=True)

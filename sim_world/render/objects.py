@@ -31,44 +31,51 @@ class MergedMesh:
     radius_m: float
 
 
-def _prism(n_sides: int, r_bottom: float, r_top: float, z0: float, z1: float) -> tuple[np.ndarray, np.ndarray]:
-    """Closed n-sided frustum (a cone when r_top == 0, a box when n_sides == 4)."""
+def _prism(
+    n_sides: int, r_bottom: float, r_top: float, z0: float, z1: float, top: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """Open-bottomed n-sided frustum (a cone when r_top == 0, a box when n_sides == 4); ``top``: close it.
+
+    Bottoms stand on the ground and are never seen, so they carry no triangles (triangles cost render time).
+    """
     a = np.arange(n_sides) * 2.0 * np.pi / n_sides + np.pi / n_sides
     ring = np.stack([np.cos(a), np.sin(a)], axis=1)
+    i = np.arange(n_sides)
+    j = (i + 1) % n_sides
+    if r_top == 0.0:
+        v = np.vstack([np.c_[r_bottom * ring, np.full(n_sides, z0)], [0.0, 0.0, z1]])
+        return v, np.stack([i, j, np.full(n_sides, n_sides)], axis=1)
     v = np.vstack([np.c_[r_bottom * ring, np.full(n_sides, z0)], np.c_[r_top * ring, np.full(n_sides, z1)]])
-    v = np.vstack([v, [0.0, 0.0, z0], [0.0, 0.0, z1]])
-    f = []
-    for i in range(n_sides):
-        j = (i + 1) % n_sides
-        f += [[i, j, n_sides + j], [i, n_sides + j, n_sides + i]]
-        f += [[2 * n_sides, j, i], [2 * n_sides + 1, n_sides + i, n_sides + j]]
-    return v, np.array(f)
+    f = np.vstack([np.stack([i, j, n_sides + j], axis=1), np.stack([i, n_sides + j, n_sides + i], axis=1)])
+    if top:
+        f = np.vstack([f, np.stack([np.full(n_sides - 2, n_sides), n_sides + i[1:-1], n_sides + i[2:]], axis=1)])
+    return v, f
 
 
 def _tree(rng: np.random.Generator) -> list[tuple[str, np.ndarray, np.ndarray]]:
     h = rng.uniform(8.0, 22.0)
     r = rng.uniform(0.18, 0.3) * h
-    crown = _prism(7, r, 0.0, 0.25 * h, h)
-    trunk = _prism(5, 0.06 * r + 0.1, 0.06 * r + 0.1, -0.5, 0.3 * h)
+    crown = _prism(6, r, 0.0, 0.25 * h, h, top=False)
+    trunk = _prism(4, 0.06 * r + 0.1, 0.06 * r + 0.1, -0.5, 0.3 * h, top=False)
     return [("foliage", *crown), ("car", *trunk)]
+
+
+def _box(rng_w: float, d: float, z0: float, z1: float, shrink_top: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    s = np.sqrt(2) / 2
+    v, f = _prism(4, s, shrink_top * s, z0, z1, top=True)
+    return v * np.array([rng_w, d, 1.0]), f
 
 
 def _building(rng: np.random.Generator) -> list[tuple[str, np.ndarray, np.ndarray]]:
     w, d, h = rng.uniform(6.0, 18.0), rng.uniform(6.0, 14.0), rng.uniform(3.0, 12.0)
-    v, f = _prism(4, np.sqrt(2) / 2, np.sqrt(2) / 2, -1.0, h)
-    v = v * np.array([w, d, 1.0])
-    roof_v, roof_f = _prism(4, np.sqrt(2) / 2, 0.05, h, h + rng.uniform(1.5, 4.0))
-    roof_v = roof_v * np.array([w, d, 1.0])
-    return [("wall", v, f), ("foliage", roof_v, roof_f)]
+    walls = _box(w, d, -1.0, h)
+    roof_v, roof_f = _prism(4, np.sqrt(2) / 2, 0.0, h, h + rng.uniform(1.5, 4.0), top=False)
+    return [("wall", *walls), ("foliage", roof_v * np.array([w, d, 1.0]), roof_f)]
 
 
 def _car(rng: np.random.Generator) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    s = np.sqrt(2) / 2
-    body_v, body_f = _prism(4, s, s, 0.0, 0.8)
-    cab_v, cab_f = _prism(4, s, 0.8 * s, 0.8, 1.4)
-    body_v = body_v * np.array([4.4, 1.8, 1.0])
-    cab_v = cab_v * np.array([2.4, 1.6, 1.0])
-    return [("car", body_v, body_f), ("wall", cab_v, cab_f)]
+    length = rng.uniform(3.8, 4.8)
+    return [("car", *_box(length, 1.8, 0.0, 0.8)), ("wall", *_box(0.55 * length, 1.6, 0.8, 1.4, 0.8))]
 
 
 def _placements(cfg: RenderWorldConfig, look: TerrainLook, rng: np.random.Generator):

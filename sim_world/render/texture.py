@@ -17,9 +17,9 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+from scipy import sparse
 from scipy.spatial import cKDTree
 
-from measurements.config import to_dict
 from measurements.io import atomic_open
 from sim_world.render.config import RenderWorldConfig
 from sim_world.rng import stream
@@ -29,16 +29,17 @@ CLASS_P = np.array([0.34, 0.22, 0.22, 0.14, 0.08])
 # Per class: mean albedo (DN), albedo jitter between patches, coarse-noise, fine-noise, grain, row amplitude.
 CLASS_LOOK = np.array(
     [
-        [120.0, 30.0, 14.0, 10.0, 10.0, 26.0],  # crop field: rows
-        [135.0, 20.0, 18.0, 14.0, 12.0, 0.0],  # meadow
-        [62.0, 10.0, 10.0, 38.0, 10.0, 0.0],  # forest canopy: dark blotchy crowns
-        [150.0, 25.0, 22.0, 16.0, 16.0, 0.0],  # bare soil
-        [175.0, 20.0, 30.0, 28.0, 22.0, 0.0],  # rock
+        [120.0, 30.0, 12.0, 12.0, 24.0, 22.0],  # crop field: rows
+        [135.0, 20.0, 16.0, 16.0, 28.0, 0.0],  # meadow
+        [66.0, 10.0, 8.0, 36.0, 22.0, 0.0],  # forest canopy: dark blotchy crowns
+        [150.0, 25.0, 18.0, 18.0, 32.0, 0.0],  # bare soil
+        [170.0, 20.0, 26.0, 28.0, 36.0, 0.0],  # rock
     ],
     dtype=np.float32,
 )
-_VERSION = 1  # bump when the generator changes: invalidates cached textures
+_VERSION = 2  # bump when the generator changes: invalidates cached textures
 _BAND = 512
+_LOOK_KEYS = ("texture", "seed", "texture_px", "repeat_tile_px", "field_patches", "roads")  # what the look depends on
 
 
 @dataclass(frozen=True)
@@ -53,7 +54,8 @@ class TerrainLook:
 
 def build_look(cfg: RenderWorldConfig, size_m: float) -> TerrainLook:
     """The look for a square terrain of side ``size_m`` centred on the origin, from the cache when present."""
-    key = hashlib.sha256(json.dumps([_VERSION, to_dict(cfg), size_m], sort_keys=True).encode()).hexdigest()[:16]
+    inputs = {k: getattr(cfg, k) for k in _LOOK_KEYS}
+    key = hashlib.sha256(json.dumps([_VERSION, inputs, size_m], sort_keys=True).encode()).hexdigest()[:16]
     path = Path(cfg.cache_dir) / f"look_{key}.npz" if cfg.cache_dir else None
     if path is not None and path.exists():
         with np.load(path) as z:
@@ -74,16 +76,23 @@ def _generate(cfg: RenderWorldConfig, size_m: float) -> TerrainLook:
     labels, cell_class = _patches(rng, cfg.field_patches, L)
     P = cell_class.size
     look = CLASS_LOOK[cell_class]
-    cell_albedo = look[:, 0] + look[:, 1] * rng.standard_normal(P).astype(np.float32)
-    cell_angle = rng.uniform(0.0, np.pi, P).astype(np.float32)
-    texel_m = size_m / N
-    cell_period_px = (rng.uniform(1.6, 4.0, P) / texel_m).astype(np.float32)
+    angle = rng.uniform(0.0, np.pi, P)
+    wavenumber = 2.0 * np.pi * (size_m / N) / rng.uniform(1.6, 4.0, P)  # crop rows 1.6-4 m apart, rad per texel
+    cells = {
+        "albedo": look[:, 0] + look[:, 1] * rng.standard_normal(P).astype(np.float32),
+        "a_coarse": look[:, 2],
+        "a_fine": look[:, 3],
+        "a_grain": look[:, 4],
+        "a_rows": look[:, 5],
+        "kx": (wavenumber * np.cos(angle)).astype(np.float32),
+        "ky": (wavenumber * np.sin(angle)).astype(np.float32),
+    }
     octaves = _octave_grids(rng, size_m, N)
     rows = N if cfg.texture == "natural" else min(cfg.repeat_tile_px, N)
     tex = np.empty((rows, N), np.uint8)
     for r0 in range(0, rows, _BAND):
         r1 = min(rows, r0 + _BAND)
-        tex[r0:r1] = _band(rng, r0, r1, N, L, labels, cell_class, cell_albedo, cell_angle, cell_period_px, octaves)
+        tex[r0:r1] = _band(rng, r0, r1, N, L, labels, cells, octaves)
     classes = cell_class[labels].astype(np.uint8)
     if cfg.texture == "repetitive":
         tile = tex[: cfg.repeat_tile_px, : cfg.repeat_tile_px]
@@ -107,38 +116,54 @@ def _patches(rng: np.random.Generator, n: int, L: int) -> tuple[np.ndarray, np.n
     return lab.reshape(L, L).astype(np.int32), rng.choice(len(CLASS_P), n, p=CLASS_P)
 
 
-def _octave_grids(rng: np.random.Generator, size_m: float, N: int) -> list[tuple[np.ndarray, bool]]:
-    """Value-noise lattices from 400 m to 1.5 m wavelength; flag True for the fine (< 15 m) octaves."""
+def _cubic_matrix(n_out: int, n_src: int) -> sparse.csr_matrix:
+    """(n_out, n_src) Catmull-Rom interpolation weights: output sample i at source coordinate
+    (i + 0.5) * (n_src - 1) / n_out, clamped at the ends."""
+    x = (np.arange(n_out) + 0.5) * ((n_src - 1) / n_out)
+    i0 = np.floor(x).astype(int)
+    t = x - i0
+    w = [
+        0.5 * (-(t**3) + 2 * t**2 - t),
+        0.5 * (3 * t**3 - 5 * t**2 + 2),
+        0.5 * (-3 * t**3 + 4 * t**2 + t),
+        0.5 * (t**3 - t**2),
+    ]
+    rows = np.repeat(np.arange(n_out), 4)
+    cols = np.clip(i0[:, None] + np.arange(-1, 3)[None, :], 0, n_src - 1).ravel()
+    vals = np.stack(w, axis=1).ravel().astype(np.float32)
+    return sparse.csr_matrix((vals, (rows, cols)), shape=(n_out, n_src))
+
+
+def _octave_grids(rng: np.random.Generator, size_m: float, N: int) -> list[tuple[sparse.csr_matrix, np.ndarray, bool]]:
+    """Value-noise octaves from 400 m to 1.5 m wavelength, separably interpolated (bicubic) to N x N:
+    (row weights, lattice already interpolated along columns, True for the fine (< 15 m) octaves)."""
     out = []
     lam = 400.0
     while lam >= 1.5:
         s = max(2, round(size_m / lam))
         amp = (lam / 400.0) ** 0.25
-        out.append(((amp * rng.standard_normal((s + 1, s + 1))).astype(np.float32), lam < 15.0))
+        grid = (amp * rng.standard_normal((s + 1, s + 1))).astype(np.float32)
+        A = _cubic_matrix(N, s + 1)
+        out.append((A, np.ascontiguousarray((A @ grid.T).T), lam < 15.0))
         lam /= 2.0
     return out
 
 
-def _band(rng, r0, r1, N, L, labels, cell_class, cell_albedo, cell_angle, cell_period_px, octaves) -> np.ndarray:
-    """Texture rows r0..r1 (all columns)."""
+def _band(rng, r0, r1, N, L, labels, cells, octaves) -> np.ndarray:
+    """Texture rows r0..r1 (all columns); ``cells`` holds the per-cell look (albedo, amplitudes, row wave)."""
     rows = np.arange(r0, r1, dtype=np.float32) + 0.5
     cols = np.arange(N, dtype=np.float32) + 0.5
     lab = labels[(rows * (L / N)).astype(np.int32)[:, None], (cols * (L / N)).astype(np.int32)[None, :]]
-    cls = cell_class[lab]
-    look = CLASS_LOOK[cls]
     coarse = np.zeros(lab.shape, np.float32)
     fine = np.zeros(lab.shape, np.float32)
-    for grid, is_fine in octaves:
-        k = (grid.shape[0] - 1) / N
-        mx = np.broadcast_to(cols * k, lab.shape).astype(np.float32)
-        my = np.broadcast_to((rows * k)[:, None], lab.shape).astype(np.float32)
-        layer = cv2.remap(grid, mx, my, cv2.INTER_CUBIC, borderMode=cv2.BORDER_REFLECT)
-        (fine if is_fine else coarse).__iadd__(layer)
-    ang = cell_angle[lab]
-    phase = (cols[None, :] * np.cos(ang) + rows[:, None] * np.sin(ang)) / cell_period_px[lab]
-    crop_rows = np.clip(2.5 * np.sin(2.0 * np.pi * phase), -1.0, 1.0)
-    grain = rng.standard_normal(lab.shape, dtype=np.float32)
-    v = cell_albedo[lab] + look[..., 2] * coarse + look[..., 3] * fine + look[..., 4] * grain + look[..., 5] * crop_rows
+    for A, grid_cols, is_fine in octaves:
+        (fine if is_fine else coarse).__iadd__(A[r0:r1] @ grid_cols)
+    phase = cols[None, :] * cells["kx"][lab] + rows[:, None] * cells["ky"][lab]
+    v = cells["albedo"][lab]
+    v += cells["a_coarse"][lab] * coarse
+    v += cells["a_fine"][lab] * fine
+    v += cells["a_grain"][lab] * rng.standard_normal(lab.shape, dtype=np.float32)
+    v += cells["a_rows"][lab] * np.clip(2.5 * np.sin(phase), -1.0, 1.0)
     return np.clip(v, 8.0, 247.0).astype(np.uint8)
 
 

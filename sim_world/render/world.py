@@ -124,6 +124,18 @@ def build_world(cfg: RenderWorldConfig, cam: CameraConfig, terrain: Terrain) -> 
             conaffinity=0,
             group=GROUP_VISIBLE,
         )
+    spec.add_material(name="marker", rgba=[1.0, 1.0, 1.0, 1.0], emission=1.0, specular=0.0)
+    for k, p in enumerate(cfg.markers_m):
+        spec.worldbody.add_geom(
+            name=f"marker_{k}",
+            type=mujoco.mjtGeom.mjGEOM_SPHERE,
+            size=[cfg.marker_radius_m, 0, 0],
+            pos=list(p),
+            material="marker",
+            contype=0,
+            conaffinity=0,
+            group=0,
+        )
     body = spec.worldbody.add_body(name="stereo_rig", mocap=True, pos=[0, 0, 10])
     fovy_deg = float(np.rad2deg(2.0 * np.arctan(cam.height_px / (2.0 * cam.fx_px))))
     body.add_camera(name="stereo", fovy=fovy_deg, ipd=cam.baseline_m)
