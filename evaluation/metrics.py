@@ -173,21 +173,25 @@ def window_metrics(
     t1: float,
     updates: Iterable[UpdateRecord] | None = None,
     segment_fractions: Iterable[float] = DEFAULT_SEGMENT_FRACTIONS,
+    segment_lengths_m: Iterable[float] | None = None,
 ) -> dict:
     """Metrics of the samples with t0 <= t <= t1.
 
     Extras beyond DESIGN.md §3: ``n_samples``, ``max_error_m``, ``rmse_horizontal_m`` (north-east),
-    ``rpe_drift_pct`` (mean over segment lengths of the mean drift; segments are ``segment_fractions`` of
-    the window's ground-truth path length), ``rpe_segments``, ``nees_n_eff`` (effective number of
-    independent NEES samples, Sokal's autocorrelation-time estimate), ``nees_band_95`` (95 % band of the
-    mean NEES for ``nees_n_eff`` independent chi^2(3) samples), ``updates`` (when update records are given).
+    ``rpe_drift_pct`` (mean over segment lengths of the mean drift; segments are ``segment_lengths_m``
+    when given, else ``segment_fractions`` of the window's ground-truth path length), ``rpe_segments``,
+    ``nees_n_eff`` (effective number of independent NEES samples, Sokal's autocorrelation-time estimate),
+    ``nees_band_95`` (95 % band of the mean NEES for ``nees_n_eff`` independent chi^2(3) samples),
+    ``updates`` (when update records are given).
     """
     w = a.select((a.t_s >= t0) & (a.t_s <= t1))
     if w.t_s.size == 0:
         raise ValueError(f"window [{t0}, {t1}] s holds no estimate sample associated with ground truth")
     err = w.p_est_m - w.p_gt_m
     has_cov = bool(np.all(np.isfinite(w.P_p_m2)) and np.all(np.linalg.eigvalsh(w.P_p_m2)[:, 0] > 0.0))
-    segments = rpe_drift(w, segment_lengths(float(accumulated_distance(w.p_gt_m)[-1]), segment_fractions))
+    if segment_lengths_m is None:
+        segment_lengths_m = segment_lengths(float(accumulated_distance(w.p_gt_m)[-1]), segment_fractions)
+    segments = rpe_drift(w, segment_lengths_m)
     drifts = [s["drift_pct_mean"] for s in segments if s["drift_pct_mean"] is not None]
     out: dict = {
         "t0": float(t0),
@@ -224,8 +228,15 @@ def score(
     windows: dict[str, tuple[float, float]],
     alignment: Alignment = "none",
     updates: Iterable[UpdateRecord] | None = None,
+    segment_lengths_m: Sequence[float] | None = None,
 ) -> dict[str, dict]:
-    """Window dicts of one variant: associate with truth, align once over the whole run, then per window."""
+    """Window dicts of one variant: associate with truth, align once over the whole run, then per window.
+
+    RPE segments: ``segment_lengths_m`` (fixed, m) when given, else 10..50 % of each window's path length.
+    """
     a = align(associate(est, gt), alignment)
     updates = None if updates is None else list(updates)
-    return {name: window_metrics(a, t0, t1, updates) for name, (t0, t1) in windows.items()}
+    return {
+        name: window_metrics(a, t0, t1, updates, segment_lengths_m=segment_lengths_m)
+        for name, (t0, t1) in windows.items()
+    }

@@ -7,7 +7,7 @@ not stored in files, so a re-scored report has no NIS statistics).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +38,7 @@ def evaluate_run(
     updates: Mapping[str, list[UpdateRecord]] | None = None,
     timing: Mapping[str, Mapping[str, float | None]] | None = None,
     alignments: Mapping[str, Alignment] | None = None,
+    segment_lengths_m: Sequence[float] | None = None,
     write_trajectories: bool = True,
     rrd: bool = False,
     gps_fixes_n: tuple[np.ndarray, np.ndarray] | None = None,
@@ -48,6 +49,7 @@ def evaluate_run(
 
     ``timing[variant]`` holds ``ekf_us_per_imu_median`` and ``vo_hz`` (missing: null). ``alignments``
     defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav frame).
+    ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
     """
     out_dir = Path(out_dir)
@@ -60,7 +62,8 @@ def evaluate_run(
             write_estimate(out_dir, name, est)
     variants = {
         name: variant_entry(
-            score(est, gt, windows, alignments.get(name, "none"), updates.get(name)), **dict(timing.get(name, {}))
+            score(est, gt, windows, alignments.get(name, "none"), updates.get(name), segment_lengths_m),
+            **dict(timing.get(name, {})),
         )
         for name, est in estimates.items()
     }

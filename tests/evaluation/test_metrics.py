@@ -64,6 +64,9 @@ def test_scale_drift_gives_known_rpe() -> None:
     m = window_metrics(a, 0.0, 100.0)
     assert m["rpe_drift_pct"] == pytest.approx(2.0)
     assert [s["length_m"] for s in m["rpe_segments"]] == pytest.approx([10.0, 20.0, 30.0, 40.0, 50.0])
+    fixed = window_metrics(a, 0.0, 100.0, segment_lengths_m=[7.0, 1000.0])
+    assert [s["n_pairs"] > 0 for s in fixed["rpe_segments"]] == [True, False]  # longer than the path: no pairs
+    assert fixed["rpe_drift_pct"] == pytest.approx(2.0) and fixed["rpe_segments"][1]["drift_pct_mean"] is None
 
 
 def test_rpe_is_expressed_in_the_start_frame() -> None:
