@@ -72,7 +72,17 @@ def evaluate_run(
     plots = write_plots(out_dir / "plots", gt, estimates, windows, updates or None, alignments)
     write_report(out_dir / "report.md", doc, plots)
     if rrd:
-        write_rrd(out_dir / "run.rrd", gt, estimates, gps_fixes_n, updates, windows, frames, vo_info, None, alignments)
+        write_rrd(
+            out_dir / "run.rrd",
+            gt,
+            estimates,
+            gps_fixes_n,
+            updates,
+            windows,
+            frames=frames,
+            vo_info=vo_info,
+            alignments=alignments,
+        )
     return doc
 
 
