@@ -18,6 +18,7 @@ from sim_world.terrain import Terrain
 MJCF_PATH = Path(__file__).parent / "assets" / "quadrotor.xml"
 ROTOR_NAMES = ("rotor0", "rotor1", "rotor2", "rotor3")
 HFIELD_BASE_M = 20.0  # solid thickness below the lowest terrain point
+STOPPED_BELOW_RAD_S = 50.0  # an ESC cannot hold a rotor slower than this: reported as stopped (0)
 
 
 @dataclass(frozen=True)
@@ -62,8 +63,9 @@ class Airframe:
         )
 
     def rotor_speed_rad_s(self, thrust_N: np.ndarray) -> np.ndarray:
-        """Rotor speeds from thrusts (T = k_f w^2); zero thrust means a stopped rotor."""
-        return np.sqrt(np.clip(thrust_N, 0.0, None) / self.thrust_coeff_newton_s2)
+        """Rotor speeds from thrusts (T = k_f w^2); below STOPPED_BELOW_RAD_S the rotor counts as stopped (0)."""
+        w = np.sqrt(np.clip(thrust_N, 0.0, None) / self.thrust_coeff_newton_s2)
+        return np.where(w < STOPPED_BELOW_RAD_S, 0.0, w)
 
 
 def build_model(terrain: Terrain, physics_rate_hz: float = 500.0) -> mujoco.MjModel:

@@ -13,11 +13,13 @@ Frames: world ENU; yaw is the heading of body x (FLU) counter-clockwise from eas
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d, maximum_filter1d
+from scipy.ndimage import maximum_filter1d
+from scipy.signal import oaconvolve
 
 from measurements.config import ConfigError
 from sim_world.mission import (
@@ -93,7 +95,8 @@ class Reference:
         p = -np.sum(h * y_b, axis=1)
         q = np.sum(h * x_b, axis=1)
         # y_B' . x_B = -r with y_B' = (z_B' x x_c + yaw' z_B x y_c)/n - (n'/n) y_B and z_B' = h.
-        dy_dot_x = (np.sum(np.cross(h, x_c) * x_b, axis=1) + self.yaw_rate_rad_s * np.sum(np.cross(z_b, y_c) * x_b, axis=1))
+        dy_dot_x = np.sum(np.cross(h, x_c) * x_b, axis=1)
+        dy_dot_x += self.yaw_rate_rad_s * np.sum(np.cross(z_b, y_c) * x_b, axis=1)
         r = -dy_dot_x / n[:, 0]
         omega = np.stack([p, q, r], axis=1)
         R_wB = np.stack([x_b, y_b, z_b], axis=2)
@@ -110,13 +113,13 @@ def plan_reference(mission: MissionConfig, terrain: Terrain, rate_hz: float, res
     half = terrain.config.size_m / 2.0 - _EDGE_MARGIN_M
     reach = float(np.abs(xy[0]).max())
     if reach > half:
-        raise ConfigError(f"{mission.name}: the path reaches {reach:.0f} m from the origin; the terrain allows {half:.0f} m")
+        raise ConfigError(f"{mission.name}: path reaches {reach:.0f} m from the origin; terrain allows {half:.0f} m")
     types = np.array(mission.segment_types)
     seg_types = types[seg]
     in_flight = ~np.isin(seg_types, GROUND_TYPES)
     ground = terrain.height_m(xy[0][:, 0], xy[0][:, 1])
     sig_z = mission.vertical_smoothing_s / dt
-    window = 2 * int(math.ceil(3.0 * sig_z)) + 1
+    window = 2 * math.ceil(3.0 * sig_z) + 1
     envelope = np.where(in_flight, maximum_filter1d(ground, window, mode="nearest"), ground)
     z_raw = envelope + agl_raw + rest_height_m
     for _ in range(20):  # lift the raw height where the smoothed one comes too close to the terrain
@@ -146,8 +149,31 @@ def plan_reference(mission: MissionConfig, terrain: Terrain, rate_hz: float, res
 
 
 def _smooth(x: np.ndarray, sigma_samples: float, order: int, dt: float) -> np.ndarray:
-    """Gaussian-smoothed signal (order 0) or its order-th time derivative (analytic kernel)."""
-    return gaussian_filter1d(x, sigma_samples, order=order, mode="nearest", truncate=5.0) / dt**order
+    """Gaussian-smoothed signal (order 0) or its order-th time derivative; ends padded with the end values."""
+    h = _gaussian_kernel(sigma_samples, order)
+    half = (h.size - 1) // 2
+    return oaconvolve(np.pad(x, half, mode="edge"), h, mode="valid") / dt**order
+
+
+@functools.lru_cache(maxsize=16)
+def _gaussian_kernel(sigma_samples: float, order: int) -> np.ndarray:
+    """Sampled Gaussian derivative kernel (orders 0-3), truncated at 6 sigma.
+
+    Truncation and sampling leave the kernel's moments slightly off, which breaks the consistency between
+    orders (d/dt of the order-k output vs the order-k+1 output) at the 1e-3 level for order 3. So each kernel
+    is the combination of the analytic derivatives of order k and k-2 that meets the moment conditions
+    sum h(m) (-m)^j / j! = [j == k] for j = k and k-2 exactly: it differentiates cubics exactly.
+    """
+    L = math.ceil(6.0 * sigma_samples)
+    m = np.arange(-L, L + 1, dtype=float)
+    s2 = sigma_samples**2
+    g = np.exp(-0.5 * m * m / s2)
+    hermite = [g, -m / s2 * g, (m * m / s2 - 1.0) / s2 * g, (3.0 * m / s2 - m**3 / s2**2) / s2 * g]
+    basis = [hermite[order]] + ([hermite[order - 2]] if order >= 2 else [])
+    moments = [order] + ([order - 2] if order >= 2 else [])
+    A = np.array([[np.sum(b * (-m) ** j) / math.factorial(j) for b in basis] for j in moments])
+    c = np.linalg.solve(A, [1.0] + [0.0] * (len(moments) - 1))
+    return sum(ci * b for ci, b in zip(c, basis, strict=True))
 
 
 class _Planner:
