@@ -301,7 +301,14 @@ class Ekf:
         if i is None:
             self._reject(kind, t_s, "too_old")
             return
-        bisect.insort(self._steps[i].events, ev, key=lambda e: e.key)
+        step = self._steps[i]
+        if i == len(self._steps) - 1 and t_s == step.t1 and (not step.events or step.events[-1].key < ev.key):
+            # At the newest state's time, after every other event: applying it to x1 is the same as re-executing.
+            step.events.append(ev)
+            step.x1, step.P1, ev.record = self._apply(ev, step.x1, step.P1)
+            self._x, self._P = step.x1, step.P1
+            return
+        bisect.insort(step.events, ev, key=lambda e: e.key)
         self._replay(i)
 
     def _step_index(self, t_s: float) -> int | None:
@@ -324,6 +331,8 @@ class Ekf:
     def _execute(self, step: _Step, t_stop: float | None = None) -> tuple[NavState, np.ndarray]:
         """Propagate through the step, applying its events at their times; store x1, P1 unless ``t_stop``."""
         x, P, t = step.x0, step.P0, step.t0
+        if step.symmetrise:
+            P = 0.5 * (P + P.T)
         for ev in step.events:
             if t_stop is not None and ev.t_s > t_stop:
                 break
@@ -335,8 +344,6 @@ class Ekf:
         end = step.t1 if t_stop is None else t_stop
         x, P = self._span(x, P, step.gyro, step.accel, t, end)
         if t_stop is None:
-            if step.symmetrise:
-                P = 0.5 * (P + P.T)
             step.x1, step.P1 = x, P
         return x, P
 

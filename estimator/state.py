@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from estimator.rotation import exp_vec
 from measurements import so3
 
 
@@ -59,14 +60,20 @@ class NavState(NamedTuple):
 
 def retract(x: NavState, dx: np.ndarray) -> NavState:
     """x [+] dx: additive for vectors, right-multiplied for rotations (Eq. 20); biases absorb their errors."""
-    return x._replace(
-        p_n=x.p_n + dx[IDX.p],
-        R_nb=x.R_nb @ so3.exp(dx[IDX.theta]),
-        v_b=x.v_b + dx[IDX.v],
-        b_g=x.b_g + dx[IDX.bg],
-        b_a=x.b_a + dx[IDX.ba],
-        p_l=x.p_l + dx[IDX.p_l],
-        R_l=x.R_l @ so3.exp(dx[IDX.theta_l]),
+    th, th_l = dx[IDX.theta], dx[IDX.theta_l]
+    return NavState(
+        x.t_s,
+        x.p_n + dx[IDX.p],
+        x.R_nb @ exp_vec(th),
+        x.v_b + dx[IDX.v],
+        x.b_g + dx[IDX.bg],
+        x.b_a + dx[IDX.ba],
+        x.p_l + dx[IDX.p_l],
+        x.R_l @ exp_vec(th_l),
+        x.t_clone_s,
+        x.omega_b - dx[IDX.bg],  # the last rate, re-corrected with the new gyro bias
+        x.T_vo,
+        x.gps_rejections,
     )
 
 

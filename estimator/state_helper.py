@@ -69,14 +69,15 @@ class StateHelper:
         S = H @ PHt + R
         S = 0.5 * (S + S.T)
         try:
-            L = np.linalg.cholesky(S)
+            S_inv = np.linalg.inv(S)
         except np.linalg.LinAlgError:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "singular", r, S, float("nan"), m.gate)
-        w = np.linalg.solve(L, r)
-        nis = float(w @ w)
+        nis = float(r @ S_inv @ r)
+        if not (nis >= 0.0 and np.all(S.diagonal() > 0.0)):  # S = H P H^T + R must be positive definite
+            return x, P, UpdateRecord(m.sensor, m.t_s, False, "singular", r, S, nis, m.gate)
         if not nis <= m.gate:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "chi2", r, S, nis, m.gate)
-        K = np.linalg.solve(S, PHt.T).T  # P H^T S^-1 (S symmetric)
+        K = PHt @ S_inv
         x_new = retract(x, K @ r)
         IKH = _I21 - K @ H
         P_new = IKH @ P @ IKH.T + K @ R @ K.T
