@@ -37,7 +37,7 @@ class VoConfig:
     huber_k: float = field(default=2.45, metadata=_r(0.1, None))  # on the whitened residual norm
     reprojection_weight: float = field(default=0.5, metadata=_r(0.0, 1.0))  # Eq. 8 w, in [0, 1)
     lm_iterations: int = field(default=10, metadata=_r(1, 100))
-    min_variance_factor: float = field(default=1.0, metadata=_r(0.0, None))
+    min_variance_factor: float = field(default=0.1, metadata=_r(0.0, None))  # floor of the a-posteriori factor
     min_inliers: int = field(default=15, metadata=_r(6, None))
     # mode switch and keyframes (Sec. 3.1)
     long_range_depth_ratio: float = field(default=100.0, metadata=_r(1.0, None))  # median depth / baseline

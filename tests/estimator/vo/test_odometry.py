@@ -1,0 +1,106 @@
+"""LongRangeStereoVO on synthetic image sequences: accuracy, long-range vs static baseline, loss, input errors.
+
+Measured on these sequences (no prior): low altitude ~0.8 % of the per-frame translation and ~0.007 deg;
+high altitude ~2.8 % (long-range) against ~7 % (static baseline only).
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from estimator.vo import LongRangeStereoVO, VoConfig
+from estimator.vo.synthetic import SyntheticSequence, noisy_prior, relative_pose
+from measurements import so3
+from measurements.config import ConfigError, load
+
+
+def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, frames=None):
+    vo = LongRangeStereoVO(config)
+    rng = np.random.default_rng(5)
+    frames = frames if frames is not None else seq.frames
+    outs, t_err, r_err, dist, nees = [], [], [], [], []
+    for k, frame in enumerate(frames):
+        prior = None
+        if with_prior and k > 0:
+            prior = noisy_prior(relative_pose(seq.T_wc, k), frames[k - 1].t_s, frame.t_s, 0.05, 0.002, rng)
+        out = vo.process(frame, prior)
+        outs.append(out)
+        if out is None:
+            continue
+        T = relative_pose(seq.T_wc, k)
+        e = np.concatenate([out.p_c0c1_m - T[:3, 3], so3.log(T[:3, :3].T @ out.R_c0c1)])
+        t_err.append(np.linalg.norm(e[:3]))
+        r_err.append(np.linalg.norm(e[3:]))
+        dist.append(np.linalg.norm(T[:3, 3]))
+        nees.append(e @ np.linalg.solve(out.cov, e))
+    stats = {
+        "rel_trans": float(np.sum(t_err) / np.sum(dist)),
+        "rot_deg": float(np.rad2deg(np.mean(r_err))),
+        "nees": float(np.mean(nees)),
+    }
+    return vo, outs, stats
+
+
+def test_low_altitude_stereo_mode_accuracy(low_sequence: SyntheticSequence) -> None:
+    vo, outs, s = _run(low_sequence, VoConfig())
+    assert outs[0] is None and all(o is not None for o in outs[1:])
+    assert {o.mode for o in outs[1:]} == {"stereo"}
+    assert s["rel_trans"] < 0.02 and s["rot_deg"] < 0.05
+    assert 1.0 < s["nees"] < 15.0  # chi-square(6) mean is 6: covariance is honest
+    assert vo.tracking_losses == 0
+    assert set(outs[-1].counts) == {"features", "matches", "inliers", "map_points", "keyframes"}
+
+
+def test_high_altitude_long_range_accuracy_and_beats_static(high_sequence: SyntheticSequence) -> None:
+    _, outs, lr = _run(high_sequence, VoConfig())
+    _, _, st = _run(high_sequence, VoConfig(long_range=False))
+    assert {o.mode for o in outs[1:]} == {"long_range"}
+    assert outs[-1].counts["map_points"] > 50  # candidates converged or were triangulated into the map
+    assert lr["rel_trans"] < 0.05 and lr["rot_deg"] < 0.05
+    assert 1.0 < lr["nees"] < 15.0
+    assert lr["rel_trans"] < 0.7 * st["rel_trans"]
+
+
+def test_prior_is_used(high_sequence: SyntheticSequence) -> None:
+    _, outs, s = _run(high_sequence, VoConfig(), with_prior=True, frames=high_sequence.frames[:20])
+    assert all(o is not None for o in outs[1:])
+    assert s["rel_trans"] < 0.08
+
+
+def test_tracking_loss_on_black_frames_is_counted_and_recovered(low_sequence: SyntheticSequence) -> None:
+    frames = list(low_sequence.frames[:22])
+    for k in (10, 11, 12):
+        f = frames[k]
+        frames[k] = dataclasses.replace(f, left=np.zeros_like(f.left), right=np.zeros_like(f.right))
+    vo, outs, s = _run(low_sequence, VoConfig(), frames=frames)
+    assert all(outs[k] is None for k in (10, 11, 12, 13))  # 13: its previous frame was black
+    assert all(outs[k] is not None for k in range(14, 22))
+    assert outs[15].t_from_s == frames[14].t_s  # relative to the previous frame again
+    assert vo.tracking_losses == 1
+    assert s["rel_trans"] < 0.03
+
+
+def test_deterministic(low_sequence: SyntheticSequence) -> None:
+    a = _run(low_sequence, VoConfig(), frames=low_sequence.frames[:8])[1]
+    b = _run(low_sequence, VoConfig(), frames=low_sequence.frames[:8])[1]
+    for x, y in zip(a[1:], b[1:], strict=True):
+        assert x.p_c0c1_m.tobytes() == y.p_c0c1_m.tobytes() and x.cov.tobytes() == y.cov.tobytes()
+
+
+def test_bad_frames_raise_clear_errors(low_sequence: SyntheticSequence) -> None:
+    f = low_sequence.frames[0]
+    vo = LongRangeStereoVO()
+    with pytest.raises(ValueError, match=r"StereoFrame\.left"):
+        vo.process(dataclasses.replace(f, left=f.left.astype(np.float32)), None)
+    with pytest.raises(ValueError, match=r"StereoFrame\.right: shape"):
+        vo.process(dataclasses.replace(f, right=f.right[:100]), None)
+
+
+def test_config_loads_and_rejects_bad_keys() -> None:
+    cfg = load(VoConfig, {"long_range": False, "sigma_px": 0.7, "window_keyframes": 4}, "vo")
+    assert cfg == VoConfig(long_range=False, sigma_px=0.7, window_keyframes=4)
+    with pytest.raises(ConfigError, match=r"vo\.sigma_pix: unknown key"):
+        load(VoConfig, {"sigma_pix": 1.0}, "vo")
+    with pytest.raises(ConfigError, match=r"vo\.reprojection_weight"):
+        load(VoConfig, {"reprojection_weight": 1.5}, "vo")
