@@ -27,7 +27,8 @@ SETTLE_S = 0.5  # physics run before t = 0 so that the feet rest in their contac
 
 @dataclass(frozen=True)
 class TrackingSummary:
-    """Centre-of-mass tracking against the reference, over the in-flight samples (not rest/take-off/landing)."""
+    """Centre-of-mass tracking against the reference, over the in-flight samples (not rest/take-off/landing;
+    a mission without such samples is scored over its motors-on samples)."""
 
     position_rmse_m: float
     position_max_m: float
@@ -140,7 +141,9 @@ def _tracking(
     omega_w = np.einsum("nij,nj->ni", trace.R_wb[idx], trace.omega_b_rad_s[idx])
     p_com = trace.p_w_m[idx] - lever_w
     v_com = trace.v_w_m_s[idx] - np.cross(omega_w, lever_w)
-    fly = ref.in_flight
+    fly = ref.in_flight if ref.in_flight.any() else ref.motors_on  # a mission may be only a hop
+    if not fly.any():
+        fly = np.ones(len(ref), dtype=bool)
     e_p = np.linalg.norm(p_com - ref.p_w_m, axis=1)[fly]
     e_v = np.linalg.norm(v_com - ref.v_w_m_s, axis=1)[fly]
     cos_att = (np.einsum("nij,nij->n", R_ref, R_wB)[fly] - 1.0) / 2.0
