@@ -8,6 +8,7 @@ After ``mj_step`` the sensors hold the state at the start of that step, so row k
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import mujoco
@@ -55,13 +56,15 @@ def simulate_flight(
     controller: ControllerConfig | None = None,
     progress: bool = False,
 ) -> FlightResult:
-    """Plan the mission's reference, fly it with the geometric controller and record the physics trace."""
-    ctl_config = controller or ControllerConfig()
-    substeps = round(physics_rate_hz / ctl_config.rate_hz)
-    if substeps < 1 or abs(substeps * ctl_config.rate_hz - physics_rate_hz) > 1e-6:
-        raise ValueError(
-            f"physics_rate_hz: {physics_rate_hz} must be a whole multiple of controller.rate_hz {ctl_config.rate_hz}"
-        )
+    """Plan the mission's reference, fly it with the geometric controller and record the physics trace.
+
+    The controller runs every ``round(physics_rate_hz / controller.rate_hz)`` physics steps (at least one),
+    so its actual rate, and the reference's, is ``physics_rate_hz`` divided by that.
+    """
+    requested = controller or ControllerConfig()
+    # The controller ticks every `substeps` physics steps: the whole divisor nearest its configured rate.
+    substeps = max(1, round(physics_rate_hz / requested.rate_hz))
+    ctl_config = dataclasses.replace(requested, rate_hz=physics_rate_hz / substeps)
     model = build_model(terrain, physics_rate_hz)
     data = mujoco.MjData(model)
     airframe = Airframe.from_model(model)

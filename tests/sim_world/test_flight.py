@@ -79,13 +79,17 @@ def test_same_mission_same_bytes(flight: FlightResult, mission: MissionConfig) -
         assert getattr(again.trace, name).tobytes() == getattr(flight.trace, name).tobytes()
 
 
-def test_progress_bar_and_rate_checks(capsys: pytest.CaptureFixture[str]) -> None:
+def test_progress_bar_and_rates(capsys: pytest.CaptureFixture[str]) -> None:
     hop = load_mission({"segments": [{"type": "rest", "duration_s": 1.0}, {"type": "takeoff", "height_agl_m": 4.0}]})
     result = simulate_flight(hop, Terrain(), physics_rate_hz=1000.0, progress=True)
     assert "flight" in capsys.readouterr().err
     assert result.trace.dt_s == pytest.approx(0.001)
-    with pytest.raises(ValueError, match=r"whole multiple of controller\.rate_hz"):
-        simulate_flight(hop, Terrain(), physics_rate_hz=600.0, controller=ControllerConfig(rate_hz=250.0))
+    assert result.reference.dt_s == pytest.approx(0.004)
+    odd = simulate_flight(hop, Terrain(), physics_rate_hz=600.0, controller=ControllerConfig(rate_hz=250.0))
+    assert odd.reference.dt_s == pytest.approx(1.0 / 300.0)  # every 2nd physics step
+    assert len(odd.trace) == 2 * len(odd.reference)
+    with pytest.raises(ValueError, match="physics_rate_hz"):
+        simulate_flight(hop, Terrain(), physics_rate_hz=100.0)
 
 
 @pytest.mark.slow
