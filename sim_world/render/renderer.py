@@ -27,6 +27,7 @@ class StereoRenderer:
 
     def __init__(self, world_cfg: RenderWorldConfig, cam_cfg: CameraConfig, terrain: Terrain, seed: int) -> None:
         self.world_cfg, self.cam_cfg, self.seed = world_cfg, cam_cfg, int(seed)
+        self.terrain_cfg = terrain.config
         self.calib: StereoCalibration = make_calibration(cam_cfg)
         self.world = build_world(world_cfg, cam_cfg, terrain)
         W, H = cam_cfg.width_px, cam_cfg.height_px
@@ -114,8 +115,12 @@ class StereoRenderer:
             clean = [a / cam.blur_samples for a in acc]
         else:
             clean = list(self.render_clean(p_w, R_wb))
+        return self.expose(t_s, clean[0], clean[1])
+
+    def expose(self, t_s: float, left_clean: np.ndarray, right_clean: np.ndarray) -> StereoFrame:
+        """The noisy frame at ``t_s`` from clean images (from ``render_clean`` or a cache of them)."""
         rng = frame_rng(self.seed, t_s)
-        left, right = (expose(img, cam, rng) for img in clean)
+        left, right = (expose(img, self.cam_cfg, rng) for img in (left_clean, right_clean))
         return StereoFrame(t_s=float(t_s), left=left, right=right, calib=self.calib)
 
     def depth(self, p_w: np.ndarray, R_wb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

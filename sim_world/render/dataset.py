@@ -1,0 +1,96 @@
+"""Camera frames on disk: the EuRoC dataset layout, and a cache of clean renders reused across seeds.
+
+Dataset: ``<mav0>/cam0/data/<t_ns>.png`` (left), ``cam1/...`` (right), lossless 8-bit PNG, with
+``data.csv`` (``#timestamp [ns],filename``) written last and atomically: it lists only complete frames.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterable
+from pathlib import Path
+
+import cv2
+import numpy as np
+import yaml
+
+from measurements import StereoCalibration, StereoFrame
+from measurements.config import to_dict
+from measurements.io import atomic_write_text
+from sim_world.render.calibration import calibration_yaml
+from sim_world.render.renderer import StereoRenderer
+
+PNG_PARAMS = [cv2.IMWRITE_PNG_COMPRESSION, 1]  # fast: noisy images barely compress further at higher levels
+
+
+def t_ns(t_s: float) -> int:
+    return round(t_s * 1e9)
+
+
+def write_sensor_yaml(mav0: str | Path, calib: StereoCalibration, rate_hz: float) -> None:
+    """``cam0/sensor.yaml`` and ``cam1/sensor.yaml`` (EuRoC style)."""
+    for index in (0, 1):
+        text = yaml.safe_dump(calibration_yaml(calib, index, rate_hz), sort_keys=False)
+        atomic_write_text(Path(mav0) / f"cam{index}" / "sensor.yaml", text)
+
+
+def write_frames(frames: Iterable[StereoFrame], mav0: str | Path, rate_hz: float) -> int:
+    """Write stereo frames under ``mav0`` (cam0 = left, cam1 = right); returns the number written."""
+    mav0 = Path(mav0)
+    dirs = [mav0 / f"cam{i}" / "data" for i in (0, 1)]
+    for d in dirs:
+        d.mkdir(parents=True, exist_ok=True)
+    rows: list[str] = []
+    calib = None
+    for f in frames:
+        name = f"{t_ns(f.t_s)}.png"
+        for d, img in zip(dirs, (f.left, f.right), strict=True):
+            if not cv2.imwrite(str(d / name), img, PNG_PARAMS):
+                raise OSError(f"cannot write {d / name}")
+        rows.append(f"{t_ns(f.t_s)},{name}\n")
+        calib = f.calib
+    for i in (0, 1):
+        atomic_write_text(mav0 / f"cam{i}" / "data.csv", "#timestamp [ns],filename\n" + "".join(rows))
+    if calib is not None:
+        write_sensor_yaml(mav0, calib, rate_hz)
+    return len(rows)
+
+
+def read_frame(mav0: str | Path, t_s: float, calib: StereoCalibration) -> StereoFrame:
+    """One frame back from a dataset folder."""
+    name = f"{t_ns(t_s)}.png"
+    left, right = (cv2.imread(str(Path(mav0) / f"cam{i}" / "data" / name), cv2.IMREAD_UNCHANGED) for i in (0, 1))
+    if left is None or right is None:
+        raise FileNotFoundError(f"{mav0}: no frame {name} in cam0/data and cam1/data")
+    return StereoFrame(t_s=t_s, left=left, right=right, calib=calib)
+
+
+class CleanFrameCache:
+    """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain and the pose, so that
+    runs that differ only in seed or estimator settings render each pose once; noise is added on reading."""
+
+    def __init__(self, renderer: StereoRenderer, root: str | Path = ".cache/render/frames") -> None:
+        self.renderer = renderer
+        cam = to_dict(renderer.cam_cfg)
+        geometry = {k: cam[k] for k in ("width_px", "height_px", "fx_px", "pitch_deg", "baseline_m", "position_b_m")}
+        world = to_dict(renderer.world_cfg)
+        world.pop("cache_dir")
+        terrain = to_dict(renderer.terrain_cfg)
+        key = hashlib.sha256(json.dumps([world, geometry, terrain], sort_keys=True).encode()).hexdigest()[:16]
+        self.dir = Path(root) / key
+
+    def frame(self, t_s: float, p_w: np.ndarray, R_wb: np.ndarray) -> StereoFrame:
+        """The noisy frame at ``t_s``: clean images from the cache (rendered and stored on a miss)."""
+        pose = np.concatenate([np.asarray(p_w, float).ravel(), np.asarray(R_wb, float).ravel()])
+        path = self.dir / f"{hashlib.sha256(np.round(pose, 9).tobytes()).hexdigest()[:20]}.png"
+        pair = cv2.imread(str(path), cv2.IMREAD_UNCHANGED) if path.exists() else None
+        if pair is None:
+            left, right = self.renderer.render_clean(p_w, R_wb)
+            pair = np.hstack([left, right])
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(".tmp.png")
+            cv2.imwrite(str(tmp), pair, PNG_PARAMS)
+            tmp.replace(path)
+        W = self.renderer.cam_cfg.width_px
+        return self.renderer.expose(t_s, pair[:, :W], pair[:, W:])

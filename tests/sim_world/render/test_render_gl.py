@@ -1,0 +1,53 @@
+"""No GL available: a clear GLUnavailableError naming the packages, not a crash (run in subprocesses)."""
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+SCRIPT = textwrap.dedent(
+    """
+    import sys
+    {patch}
+    from sim_world.render import GLUnavailableError
+    from sim_world.render.gl import create_context
+    try:
+        create_context(64, 48)
+    except GLUnavailableError as e:
+        print("GLUnavailableError:", e)
+        sys.exit(3)
+    print("context created")
+    """
+)
+
+
+def _run(patch: str, mujoco_gl: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ, MUJOCO_GL=mujoco_gl)
+    env.pop("PYOPENGL_PLATFORM", None)
+    code = SCRIPT.format(patch=patch)
+    return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize(
+    ("patch", "mujoco_gl"),
+    [
+        ("sys.modules['mujoco.egl'] = None  # the EGL loader cannot be imported", "egl"),
+        ("sys.modules['mujoco.osmesa'] = None  # nor the OSMesa one", "osmesa"),
+        ("", "glfw"),  # a windowed backend on a headless machine
+    ],
+)
+def test_missing_gl_gives_the_clear_error(patch, mujoco_gl):
+    out = _run(patch, mujoco_gl)
+    assert out.returncode == 3, out.stdout + out.stderr
+    assert "Traceback" not in out.stderr
+    for pkg in ("libegl1", "libegl-mesa0", "libgl1-mesa-dri", "libosmesa6"):
+        assert pkg in out.stdout
+
+
+def test_configure_backend_respects_an_explicit_choice(monkeypatch):
+    from sim_world.render.gl import configure_backend
+
+    monkeypatch.setenv("MUJOCO_GL", "osmesa")
+    assert configure_backend() == "osmesa"
