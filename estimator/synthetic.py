@@ -249,3 +249,11 @@ def _vo(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, int
         )
         out.append((arrival, 3, rp))
     return out
+
+
+def position_error_n(
+    flight: SyntheticFlight, t_s: np.ndarray, p_nb_m: np.ndarray, nav_origin: tuple[float, float, float]
+) -> np.ndarray:
+    """Estimate minus truth at the estimate's times (IMU sample times), in the EKF's nav frame."""
+    idx = np.searchsorted(flight.t_s, t_s - 1e-9)
+    return p_nb_m - (flight.p_n_m[idx] - truth_offset_n(nav_origin, flight.config))
