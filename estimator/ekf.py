@@ -118,6 +118,19 @@ class Ekf:
 
     # ---- inputs -------------------------------------------------------------------------------------
 
+    def process(self, rec: ImuSample | GpsFix | BaroSample | RelativePose) -> None:
+        """Dispatch one record by type (stereo frames go through the pipeline's odometry instead)."""
+        if isinstance(rec, ImuSample):
+            self.process_imu(rec)
+        elif isinstance(rec, GpsFix):
+            self.process_gps(rec)
+        elif isinstance(rec, BaroSample):
+            self.process_baro(rec)
+        elif isinstance(rec, RelativePose):
+            self.process_relative_pose(rec)
+        else:
+            self.count("unknown_record")
+
     def process_imu(self, s: ImuSample) -> None:
         """Propagate to ``s.t_s`` with the sample (Eq. 18, 29); fuse pending events that it covers."""
         gyro = np.asarray(s.gyro_b_rad_s, dtype=float)

@@ -108,15 +108,9 @@ def run_estimator(
             if ekf.initialized:
                 log.add(ekf)
             continue
-        if isinstance(rec, GpsFix):
-            ekf.process_gps(rec)
-            sensor = "gps"
-        elif isinstance(rec, BaroSample):
-            ekf.process_baro(rec)
-            sensor = "baro"
-        elif isinstance(rec, RelativePose):
-            ekf.process_relative_pose(rec)
-            sensor = "vo"
+        if isinstance(rec, GpsFix | BaroSample | RelativePose):
+            ekf.process(rec)
+            sensor = "gps" if isinstance(rec, GpsFix) else "baro" if isinstance(rec, BaroSample) else "vo"
         elif isinstance(rec, StereoFrame):
             if odometry is None:
                 ekf.count("frame_ignored_no_odometry")
