@@ -124,7 +124,10 @@ def build_objects(cfg: RenderWorldConfig, look: TerrainLook, terrain: Terrain) -
         R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         key = tuple(np.clip(((np.array([x, y]) + half) / look.size_m * n).astype(int), 0, n - 1))
         for material, v, f in makers[kind](rng):
-            parts.setdefault((*key, material), []).append((v @ R.T + [x, y, z], f))
+            w = v @ R.T + [x, y, z]
+            base = v[:, 2] <= 0.0  # footing vertices follow the ground under them: nothing floats on a slope
+            w[base, 2] = terrain.height_m(w[base, 0], w[base, 1]) + v[base, 2]
+            parts.setdefault((*key, material), []).append((w, f))
     meshes = []
     for (i, j, material), pieces in sorted(parts.items()):
         offsets = np.cumsum([0] + [len(v) for v, _ in pieces[:-1]])

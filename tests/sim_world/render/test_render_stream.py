@@ -1,0 +1,82 @@
+"""Frames from the worker process, frames on disk, and the clean-frame cache."""
+
+import numpy as np
+import pytest
+import yaml
+from conftest import R_wb_heading
+
+from sim_world.render import CameraConfig, GLUnavailableError, RenderWorldConfig, StereoRenderer
+from sim_world.render.dataset import CleanFrameCache, read_frame, write_frames
+from sim_world.render.stream import stream_frames
+
+pytestmark = pytest.mark.render
+
+WORLD = RenderWorldConfig(texture_px=1024, trees=50, buildings=10, cars=4)
+TIMES = np.array([0.0, 0.1, 0.2])
+P_W = np.array([[0.0, 0.0, 10.0], [1.5, 0.2, 10.1], [3.0, 0.4, 10.2]])
+R_WB = np.stack([R_wb_heading(80.0 + k) for k in range(3)])
+
+
+@pytest.fixture(scope="module")
+def small_renderer(terrain):
+    with StereoRenderer(WORLD, CameraConfig(), terrain, seed=11) as r:
+        yield r
+
+
+def test_worker_frames_equal_in_process_frames(small_renderer, terrain):
+    frames = list(stream_frames(WORLD, CameraConfig(), terrain.config, 11, TIMES, P_W, R_WB, queue_size=2))
+    assert [f.t_s for f in frames] == list(TIMES)
+    for f, t, p, R in zip(frames, TIMES, P_W, R_WB, strict=True):
+        g = small_renderer.render(t, p, R)
+        assert f.left.tobytes() == g.left.tobytes() and f.right.tobytes() == g.right.tobytes()
+        np.testing.assert_array_equal(f.calib.T_bc, g.calib.T_bc)
+
+
+def test_closing_the_stream_early_stops_the_worker(terrain):
+    gen = stream_frames(
+        WORLD,
+        CameraConfig(),
+        terrain.config,
+        11,
+        np.arange(50) * 0.1,
+        np.tile(P_W[0], (50, 1)),
+        np.tile(R_WB[0], (50, 1, 1)),
+        queue_size=1,
+    )
+    first = next(gen)
+    assert first.t_s == 0.0
+    gen.close()  # joins the worker; must not hang
+
+
+def test_worker_without_gl_raises_the_clear_error(terrain, monkeypatch):
+    monkeypatch.setenv("MUJOCO_GL", "glfw")
+    with pytest.raises(GLUnavailableError, match="libegl1"):
+        list(stream_frames(WORLD, CameraConfig(), terrain.config, 11, TIMES, P_W, R_WB))
+
+
+def test_write_frames_euroc_layout_lossless(small_renderer, tmp_path):
+    frames = [small_renderer.render(t, p, R) for t, p, R in zip(TIMES, P_W, R_WB, strict=True)]
+    assert write_frames(frames, tmp_path / "mav0", rate_hz=10.0) == 3
+    lines = (tmp_path / "mav0" / "cam0" / "data.csv").read_text().splitlines()
+    assert lines[0] == "#timestamp [ns],filename"
+    assert lines[2] == "100000000,100000000.png"
+    for f in frames:
+        back = read_frame(tmp_path / "mav0", f.t_s, f.calib)
+        assert back.left.tobytes() == f.left.tobytes() and back.right.tobytes() == f.right.tobytes()
+    meta = yaml.safe_load((tmp_path / "mav0" / "cam1" / "sensor.yaml").read_text())
+    assert meta["intrinsics"] == [327.0, 327.0, 319.5, 239.5] and meta["resolution"] == [640, 480]
+
+
+def test_clean_cache_reuses_renders_across_seeds(small_renderer, terrain, tmp_path):
+    cache = CleanFrameCache(small_renderer, tmp_path)
+    a = cache.frame(0.1, P_W[1], R_WB[1])
+    b = cache.frame(0.1, P_W[1], R_WB[1])
+    assert len(list(cache.dir.glob("*.png"))) == 1
+    assert a.left.tobytes() == b.left.tobytes()
+    assert a.left.tobytes() == small_renderer.render(0.1, P_W[1], R_WB[1]).left.tobytes()
+    small_renderer.seed, seed = 12, small_renderer.seed
+    try:
+        c = cache.frame(0.1, P_W[1], R_WB[1])
+    finally:
+        small_renderer.seed = seed
+    assert len(list(cache.dir.glob("*.png"))) == 1 and c.left.tobytes() != a.left.tobytes()
