@@ -55,7 +55,7 @@ class Mixer:
 
 
 class GeometricController:
-    """Lee et al. (2010) Eqs. 11-12 with the drag and flatness feedforward described in the module docstring.
+    """Lee et al. (2010) thrust f and moment M, with the drag and flatness feedforward of the module docstring.
 
     Written in scalar Python (no small-array numpy): it runs at every control tick of a 720 s flight.
     """
@@ -81,7 +81,7 @@ class GeometricController:
         px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = state
         rpx, rpy, rpz, rvx, rvy, rvz, rax, ray, raz, yaw, odx, ody, odz, adx, ady, adz = ref
         R = _quat_to_R(qw, qx, qy, qz)
-        # Desired force (Lee Eq. 11 in ENU): PD + gravity + reference acceleration + drag compensation R D R^T v.
+        # Desired force (Lee's f b3_d, in ENU): PD + gravity + reference acceleration + drag compensation R D R^T v.
         vbx = R[0] * vx + R[3] * vy + R[6] * vz
         vby = R[1] * vx + R[4] * vy + R[7] * vz
         vbz = R[2] * vx + R[5] * vy + R[8] * vz
@@ -96,7 +96,7 @@ class GeometricController:
         if b3z < self._cos_max_tilt:  # keep the thrust direction within max_tilt of vertical
             s = self._sin_max_tilt / math.hypot(b3x, b3y)
             b3x, b3y, b3z = b3x * s, b3y * s, self._cos_max_tilt
-        # Desired attitude (Lee Sec. IV): b2 = b3 x b1c / |.|, b1 = b2 x b3.
+        # Desired attitude (Lee): b2 = b3 x b1c / |.|, b1 = b2 x b3.
         cy, sy = math.cos(yaw), math.sin(yaw)
         b2x, b2y, b2z = -b3z * sy, b3z * cy, b3x * sy - b3y * cy
         n = math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z)
@@ -114,7 +114,7 @@ class GeometricController:
             b3x * R[1] + b3y * R[4] + b3z * R[7],
             b3x * R[2] + b3y * R[5] + b3z * R[8],
         ]
-        # Lee Eq. 8-9: e_R = 1/2 vee(R_d^T R - R^T R_d), e_w = w - R^T R_d w_d; R^T R_d = E^T.
+        # Lee's errors: e_R = 1/2 vee(R_d^T R - R^T R_d), e_w = w - R^T R_d w_d; R^T R_d = E^T.
         eRx, eRy, eRz = 0.5 * (E[7] - E[5]), 0.5 * (E[2] - E[6]), 0.5 * (E[3] - E[1])
         wdx = E[0] * odx + E[3] * ody + E[6] * odz
         wdy = E[1] * odx + E[4] * ody + E[7] * odz
@@ -123,7 +123,7 @@ class GeometricController:
         adby = E[1] * adx + E[4] * ady + E[7] * adz
         adbz = E[2] * adx + E[5] * ady + E[8] * adz
         kR, kw = c.k_att_1_s2, c.k_rate_1_s
-        # Lee Eq. 12: M = -kR e_R - kW e_W + w x Jw - J (w x w_d - R^T R_d dw_d).
+        # Lee's moment: M = -kR e_R - kW e_W + w x Jw - J (w x w_d - R^T R_d dw_d).
         tx = Jx * (-kR * eRx - kw * (wx - wdx) - (wy * wdz - wz * wdy) + adbx) + (Jz - Jy) * wy * wz
         ty = Jy * (-kR * eRy - kw * (wy - wdy) - (wz * wdx - wx * wdz) + adby) + (Jx - Jz) * wz * wx
         tz = Jz * (-kR * eRz - kw * (wz - wdz) - (wx * wdy - wy * wdx) + adbz) + (Jy - Jx) * wx * wy

@@ -40,12 +40,14 @@ def test_mixer_gives_up_yaw_before_roll_and_pitch(controller: GeometricControlle
     assert 0.0 < w[3] < tau[2]
 
 
-def _fly_hover(model: mujoco.MjModel, controller: GeometricController, seconds: float, dp: np.ndarray) -> mujoco.MjData:
+def _fly_hover(
+    model: mujoco.MjModel, controller: GeometricController, seconds: float, dp: np.ndarray, yaw_rad: float = 0.0
+) -> mujoco.MjData:
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("hover").id)
     data.qpos[:3] += dp
     data.qvel[3:] = [0.5, -0.3, 0.2]
-    ref = [0.0, 0.0, 10.0] + [0.0] * 13
+    ref = [0.0, 0.0, 10.0] + [0.0] * 6 + [yaw_rad] + [0.0] * 6
     substeps = round(1.0 / (controller.config.rate_hz * model.opt.timestep))
     for _ in range(round(seconds * controller.config.rate_hz)):
         q = data.qpos.tolist()
@@ -64,4 +66,12 @@ def test_hover_holds_for_10_s(model: mujoco.MjModel, controller: GeometricContro
 
 def test_hover_recovers_from_offset(model: mujoco.MjModel, controller: GeometricController) -> None:
     data = _fly_hover(model, controller, 10.0, np.array([1.0, -0.8, 0.5]))
+    assert np.linalg.norm(data.qpos[:3] - [0.0, 0.0, 10.0]) < 1e-2
+
+
+def test_turns_to_the_reference_yaw(model: mujoco.MjModel, controller: GeometricController) -> None:
+    data = _fly_hover(model, controller, 8.0, np.zeros(3), yaw_rad=2.0)
+    R = np.empty(9)
+    mujoco.mju_quat2Mat(R, data.qpos[3:7])
+    assert np.arctan2(R[3], R[0]) == pytest.approx(2.0, abs=1e-3)  # body x (FLU) heading, from east
     assert np.linalg.norm(data.qpos[:3] - [0.0, 0.0, 10.0]) < 1e-2
