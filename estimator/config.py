@@ -57,7 +57,7 @@ class GpsConfig:
     enabled: bool = True
     t_bg_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # antenna in body FRD (the paper's t_ig)
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
-    min_sats: int = field(default=4, metadata={"range": (0, None)})  # fewer: rejected ("gps_health")
+    min_sats: int = field(default=4, metadata={"range": (0, None)})  # fewer: rejected ("gps_health" in the counters)
     good_sats: int = field(default=8, metadata={"range": (1, None)})  # fewer: sigmas inflated by good/num
     sigma_pos_floor_m: float = field(default=0.3, metadata={"range": _POS})
     sigma_vel_floor_m_s: float = field(default=0.05, metadata={"range": _POS})

@@ -179,7 +179,7 @@ class Ekf:
             return
         sigmas = gps_sigmas(fix, self.config.gps)
         if sigmas is None:
-            self._reject("gps", fix.t_s, "gps_health")
+            self._reject("gps", fix.t_s, "health")
             return
         self._add_event("gps", fix.t_s, gps_observation(fix, self.nav_origin, sigmas, self.config.gps))
 

@@ -7,6 +7,7 @@ arm term), and its gyro-bias block is R [t_bg]x (Eq. 40 prints [t_ig]x without R
 
 from __future__ import annotations
 
+import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -82,7 +83,7 @@ def update_gps(
     if x.gps_rejections + 1 < cfg.recovery_rejections:
         return x._replace(gps_rejections=x.gps_rejections + 1), P, rec
     x_reset, P_reset = reset_to_gps(helper, x, P, obs, t_bg)
-    return x_reset, P_reset, rec._replace(accepted=True, reason="gps_reset")
+    return x_reset, P_reset, dataclasses.replace(rec, accepted=True, reason="reset")
 
 
 def reset_to_gps(
