@@ -1,6 +1,8 @@
 """Missions: a frozen config of flight segments, loaded from YAML presets (``sim_world/missions/``) or inline.
 
 Each segment has a ``type``; ``load_mission`` dispatches on it and names the allowed types on a bad one.
+Presets: ``paper_flight`` (the paper's 12-minute flight), ``low_altitude``, ``high_altitude`` (about 720 s
+each) and the short CI missions ``ci_outage``, ``ci_low_altitude``, ``ci_high_altitude`` (80-120 s).
 Horizontal angles are ENU: ``turn_deg`` > 0 turns left (counter-clockwise seen from above). Heights are
 above ground level (AGL); the planner (``sim_world.trajectory``) follows the terrain under the path.
 """
@@ -179,6 +181,8 @@ class MissionConfig:
 def load_mission(data: dict[str, Any] | None, path: str = "mission") -> MissionConfig:
     """Mission from ``{"preset": NAME, **overrides}`` (``sim_world/missions/NAME.yaml``) or inline keys.
 
+    Overrides merge into the preset key by key; a ``segments`` override replaces the whole list.
+
     Raises ``ConfigError`` naming the bad key path (unknown key, unknown preset, bad segment type or value).
     """
     data = dict(data or {})
@@ -213,6 +217,6 @@ def _load_segment(data: Any, path: str) -> Segment:
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping, got {type(data).__name__}")
     kind = data.get("type")
-    if kind not in SEGMENT_TYPES:
+    if not isinstance(kind, str) or kind not in SEGMENT_TYPES:
         raise ConfigError(f"{path}.type: {kind!r} is not a segment type; allowed: {', '.join(SEGMENT_TYPES)}")
     return load(SEGMENT_TYPES[kind], data, path)

@@ -59,6 +59,7 @@ def test_inline_mission_and_round_trip() -> None:
         ({"segments": [{"type": "circle", "turns": 1.0}]}, r"segments\[0\]: give exactly one of radius_m and tilt_deg"),
         ({"segments": [{"type": "circle", "radius_m": 1e6}]}, r"segments\[0\]\.radius_m: 1000000.0 is out of range"),
         ({"segments": [{"type": "circle", "tilt_deg": 30, "direction": "up"}]}, r"direction: 'up' is not allowed"),
+        ({"segments": [{"type": ["rest"]}]}, r"segments\[0\]\.type: \['rest'\] is not a segment type"),
         ({"preset": "paper_fligth"}, r"mission\.preset: unknown mission preset 'paper_fligth'; available: ci_high"),
         ({"segments": []}, r"mission\.segments: a mission needs at least one segment"),
         ({"segments": "rest"}, r"mission\.segments: expected a list"),
