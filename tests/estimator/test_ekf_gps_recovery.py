@@ -24,7 +24,6 @@ def _horizontal_error(recovery_rejections: int) -> tuple[np.ndarray, np.ndarray,
         gps_outage_s=(20.0, T_BACK),
         accelerometer_noise_density=0.01,
         accelerometer_random_walk=1.5e-3,
-        gyroscope_random_walk=1e-4,
     )
     nominal = matching_config(SyntheticConfig())
     cfg = load(EkfConfig, merge(to_dict(nominal), {"gps": {"recovery_rejections": recovery_rejections}}))
