@@ -6,8 +6,8 @@ timeline:
   - {type: gps_outage, t0_s: 300.0, t1_s: 360.0}
 variants: [ekf, ekf_no_vo, ekf_ideal_vo]
 gates:
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, max: 1.38, note: "paper Table 2: 1.3782 m"}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, max: 2.27, note: "paper Table 2: 2.2670 m"}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.z, max: 0.59, note: "paper Table 2: 0.5859 m"}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, min: 5.0}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, min: 5.0}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 1.38}  # paper Table 2: 1.3782 m
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 2.27}  # paper Table 2: 2.2670 m
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.59}  # paper Table 2: 0.5859 m
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 5.0, comparison: min}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}

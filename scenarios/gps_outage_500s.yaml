@@ -7,8 +7,8 @@ timeline:
 variants: [ekf, ekf_no_vo, ekf_ideal_vo]
 gates:
   # The paper's Table 2 figures for the full system over [500, 720] s; never loosened.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, max: 3.57, note: "paper Table 2: 3.5654 m"}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, max: 3.88, note: "paper Table 2: 3.8767 m"}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.z, max: 0.55, note: "paper Table 2: 0.5535 m"}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, min: 5.0, note: "IMU alone drifts"}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, min: 5.0, note: "IMU alone drifts"}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 3.57}  # paper Table 2: 3.5654 m
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 3.88}  # paper Table 2: 3.8767 m
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.55}  # paper Table 2: 0.5535 m
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 5.0, comparison: min}  # IMU alone drifts
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}  # IMU alone drifts

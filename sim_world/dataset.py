@@ -219,6 +219,7 @@ def read_dataset(root: str | Path) -> Dataset:
     ideal_vo: list[RelativePose] = []
     vo_path = m / "ideal_vo0" / "data.csv"
     if vo_path.is_file():
+        vo_latency = float(sensors.get("ideal_vo0", {}).get("latency_s", 0.0))
         iu = np.triu_indices(6)
         with vo_path.open() as f:
             for line in f:
@@ -230,7 +231,9 @@ def read_dataset(root: str | Path) -> Dataset:
                 cov = np.zeros((6, 6))
                 cov[iu] = v[7:]
                 cov = cov + np.triu(cov, 1).T
-                ideal_vo.append(RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, mode="ideal"))
+                ideal_vo.append(
+                    RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + vo_latency, mode="ideal")
+                )
 
     cam_csv = m / "cam0" / "data.csv"
     cam_t = _t_s(cam_csv) if cam_csv.is_file() else np.zeros(0)

@@ -1,0 +1,88 @@
+"""``python -m scenarios.run NAME_OR_FILE``: simulate, estimate, score and report in one go.
+
+A thin CLI over :func:`scenarios.runner.run_scenario`. Exit codes (DESIGN.md §3): 0 every gate passes,
+1 a gate failed, 2 bad usage or a bad scenario.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from measurements.config import ConfigError
+from scenarios.spec import VARIANTS, load_scenario
+from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
+
+EXIT_OK, EXIT_GATE_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # exit 2 with usage, as argparse does, but via our constant
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(EXIT_USAGE)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m scenarios.run", description=__doc__.split("\n")[0])
+    p.add_argument("scenario", nargs="?", help="a name from scenarios/ (see --list) or a scenario file path")
+    p.add_argument("--list", action="store_true", help="list the known scenarios and exit")
+    p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--out", type=Path, help="run folder (default runs/<name>/<utc time>/)")
+    p.add_argument("--rerun", action="store_true", help="also write run.rrd for the rerun viewer")
+    p.add_argument("--variants", help=f"comma-separated subset of: {', '.join(VARIANTS)}")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.add_argument("--no-cache", action="store_true", help="rebuild the dataset even if cached")
+    return p
+
+
+def list_scenarios() -> str:
+    lines = []
+    for name in known_scenarios():
+        try:
+            desc = read_scenario_file(find_scenario(name)).get("description", "")
+        except ConfigError as e:
+            desc = f"(invalid: {e})"
+        lines.append(f"{name:<22} {desc}")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.list:
+        print(list_scenarios())
+        return EXIT_OK
+    if not args.scenario:
+        print("error: name a scenario (or --list); known scenarios: " + ", ".join(known_scenarios()), file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        scenario = load_scenario(args.scenario, seed=args.seed)
+        variants = scenario.variants
+        if args.variants:
+            variants = tuple(v.strip() for v in args.variants.split(",") if v.strip())
+            bad = [v for v in variants if v not in VARIANTS]
+            if bad or not variants:
+                raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(VARIANTS)}")
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+
+    from scenarios.runner import RunOptions, run_scenario
+
+    result = run_scenario(
+        scenario,
+        RunOptions(
+            out_dir=args.out,
+            variants=variants,
+            rerun=args.rerun,
+            progress=not args.no_progress,
+            use_cache=not args.no_cache,
+        ),
+    )
+    print(result.summary)
+    return EXIT_OK if result.passed else EXIT_GATE_FAILED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,205 @@
+"""Simulate (or take from the cache), estimate with every variant, score, report: one scenario run.
+
+The variants that need images share one rendering pass: a worker process renders the frames (second
+core) and a fan-out hands each frame to every VO variant, each in its own thread.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, replace
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+import pymap3d
+
+from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
+from evaluation.gates import format_gate
+from evaluation.metrics import make_windows
+from evaluation.metrics_json import write_metrics_json
+from evaluation.pipeline import evaluate_run
+from measurements import so3
+from scenarios.spec import Scenario, gps_outages
+from scenarios.streams import FanOut
+from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
+from sim_world.dataset import Dataset, read_dataset
+from sim_world.export import DEFAULT_CACHE, ensure_dataset, frame_stream_from_truth
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    out_dir: Path | None = None
+    variants: tuple[str, ...] | None = None
+    rerun: bool = False
+    progress: bool = True
+    use_cache: bool = True
+    cache_root: Path = DEFAULT_CACHE
+
+
+@dataclass(frozen=True)
+class RunResult:
+    out_dir: Path
+    metrics: dict
+    passed: bool
+    summary: str
+
+
+def default_out_dir(name: str) -> Path:
+    return Path("runs") / name / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+
+
+def configure_estimator(scenario: Scenario, ds: Dataset):
+    """Calibration from the dataset's sensor.yaml files (lever arm, camera extrinsics), as a user would, and
+    the initial heading from the truth at take-off (the paper aligns it with NED; the scenario may add an error)."""
+    est = scenario.estimator
+    gps_yaml, cam_yaml = ds.sensor_yaml.get("gps0", {}), ds.sensor_yaml.get("cam0", {})
+    if "t_bg_m" in gps_yaml:
+        est = replace(est, gps=replace(est.gps, t_bg_m=tuple(float(v) for v in gps_yaml["t_bg_m"])))
+    if "T_BS" in cam_yaml:
+        T = np.asarray(cam_yaml["T_BS"]["data"], float).reshape(4, 4)
+        est = replace(est, vo=replace(est.vo, T_bc=tuple(tuple(float(v) for v in row) for row in T)))
+    R_nb0 = so3.R_NED_ENU @ ds.ground_truth.R_wb[0]
+    yaw_deg = float(np.rad2deg(so3.euler_zyx_from_R(R_nb0)[2]))
+    return replace(est, init=replace(est.init, heading_deg=yaw_deg))
+
+
+def evaluation_origin(
+    ds: Dataset, nav_origin: tuple[float, float, float], est_cfg
+) -> tuple[tuple[float, float, float], np.ndarray]:
+    """The nav frame's origin for scoring: the antenna's TRUE position at the estimator's first GPS fix.
+
+    The estimator puts its origin at the first fix as measured; that fix's own error (up to metres, vertical
+    twice horizontal) is a constant no estimator without an absolute reference can observe. As the paper
+    does (its truth is GPS and barometer minus their values at take-off, Fig. 13), scores are taken relative
+    to the true take-off position; the first fix's error is reported beside them (NED, metres).
+    """
+    gt = ds.ground_truth
+    fix = min(ds.gps, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
+    i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
+    p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(est_cfg.gps.t_bg_m)
+    lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)
+    error_ned = np.array(pymap3d.geodetic2ned(*nav_origin, lat, lon, h))
+    return (float(lat), float(lon), float(h)), error_ned
+
+
+def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
+    wall0 = time.perf_counter()
+    variants = options.variants or scenario.variants
+    out_dir = Path(options.out_dir) if options.out_dir else default_out_dir(scenario.name)
+    stage: dict[str, float] = {}
+
+    root, _ = ensure_dataset(scenario.sim, options.cache_root, use_cache=options.use_cache, progress=options.progress)
+    ds = read_dataset(root)
+    stage["dataset_s"] = time.perf_counter() - wall0
+    est_cfg = configure_estimator(scenario, ds)
+
+    t = time.perf_counter()
+    results = _run_variants(scenario, ds, est_cfg, variants, options.progress)
+    stage["estimation_s"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
+    if nav_origin is None:
+        raise RuntimeError("no estimator variant initialised: no GPS fix in the dataset?")
+    eval_origin, origin_error_m = evaluation_origin(ds, nav_origin, est_cfg)
+    gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
+    duration = float(ds.ground_truth.t_s[-1])
+    windows = make_windows(duration, gps_outages(scenario.sim))
+    gates = [g for g in scenario.gates if g.variant in variants and (g.ratio_to is None or g.ratio_to in variants)]
+    doc = evaluate_run(
+        out_dir,
+        scenario.name,
+        scenario.sim.seed,
+        0.0,
+        gt_nav,
+        {n: r.track for n, r in results.items()},
+        windows,
+        gates,
+        updates={n: r.updates for n, r in results.items()},
+        timing={n: {k: r.timing.get(k) for k in ("ekf_us_per_imu_median", "vo_hz")} for n, r in results.items()},
+        rrd=options.rerun,
+        gps_fixes_n=gps_fixes_in_nav(ds.gps, eval_origin),
+        vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
+    )
+    stage["scoring_s"] = time.perf_counter() - t
+    extra = {"nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m]}
+    doc = _finish(out_dir, doc, time.perf_counter() - wall0, stage, results, extra)
+    return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
+
+
+def _run_variants(
+    scenario: Scenario, ds: Dataset, est_cfg, variants: tuple[str, ...], progress: bool
+) -> dict[str, VariantResult]:
+    results: dict[str, VariantResult] = {}
+    frame_variants = [v for v in variants if v in FRAME_VARIANTS]
+    threads: list[threading.Thread] = []
+    errors: list[BaseException] = []
+    if frame_variants:
+        fan = FanOut(
+            frame_stream_from_truth(scenario.sim, ds.camera_times_s, ds.ground_truth, progress=progress),
+            len(frame_variants),
+        )
+        T_nc0 = _initial_camera_pose_nav(ds, est_cfg)
+        for i, name in enumerate(frame_variants):
+
+            def work(i: int = i, name: str = name) -> None:
+                try:
+                    frames = fan.consumer(i)
+                    if name == "vo_only":
+                        results[name] = run_vo_only_variant(ds, scenario.vo, est_cfg, frames, T_nc0)
+                    else:
+                        results[name] = run_ekf_variant(
+                            name, ds, est_cfg, vo_config_for(name, scenario.vo), frames, False
+                        )
+                except BaseException as e:
+                    errors.append(e)
+
+            th = threading.Thread(target=work, name=f"variant-{name}", daemon=True)
+            th.start()
+            threads.append(th)
+    for name in variants:
+        if name not in FRAME_VARIANTS:
+            results[name] = run_ekf_variant(name, ds, est_cfg, scenario.vo, None, False)
+    for th in threads:
+        th.join()
+    if errors:
+        raise errors[0]
+    return {name: results[name] for name in variants}
+
+
+def _initial_camera_pose_nav(ds: Dataset, est_cfg) -> np.ndarray:
+    """True left-camera pose in nav at the first frame (vo_only starts there and is origin-aligned anyway)."""
+    gt = ds.ground_truth
+    i = int(np.argmin(np.abs(gt.t_s - ds.camera_times_s[0])))
+    T_nb = np.eye(4)
+    T_nb[:3, :3] = so3.R_NED_ENU @ gt.R_wb[i]
+    T_nb[:3, 3] = so3.R_NED_ENU @ gt.p_wb_m[i]
+    return T_nb @ np.asarray(est_cfg.vo.T_bc)
+
+
+def _finish(out_dir: Path, doc: dict, wall_s: float, stage: dict[str, float], results, extra: dict) -> dict:
+    """Record the wall time, stage times, per-variant counters and ``extra`` in metrics.json (atomically)."""
+    doc = {**doc, **extra}
+    doc["wall_s"] = round(wall_s, 2)
+    doc["stages_s"] = {k: round(v, 2) for k, v in stage.items()}
+    for name, r in results.items():
+        doc["variants"][name]["counters"] = r.counters
+    write_metrics_json(out_dir / "metrics.json", doc)
+    return doc
+
+
+def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:
+    lines = [f"{doc['scenario']} (seed {doc['seed']}): {doc['wall_s']:.1f} s  ->  {out_dir}"]
+    for name, v in doc["variants"].items():
+        for wname, w in v["windows"].items():
+            r = w["rmse_m"]
+            lines.append(
+                f"  {name:<14} {wname:<12} RMSE x {r['x']:8.3f}  y {r['y']:8.3f}  z {r['z']:7.3f} m   "
+                f"NEES {w['nees_pos_mean'] if w['nees_pos_mean'] is not None else float('nan'):7.2f}"
+            )
+    for g in doc["gates"]:
+        lines.append("  " + format_gate(g))
+    lines.append("PASSED" if doc["passed"] else "FAILED: a gate did not pass")
+    return "\n".join(lines)

@@ -1,0 +1,73 @@
+"""A whole scenario: the simulated world (``sim_world.spec``) plus what the runner does with it:
+estimator and VO settings, the variants to run, and the accuracy gates."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from estimator.config import EkfConfig, load_ekf_config
+from estimator.vo.config import VoConfig
+from evaluation.gates import Gate, load_gates
+from evaluation.metrics import make_windows
+from measurements.config import ConfigError, load
+from sim_world.sensors.events import GpsOutage, of_type
+from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
+
+VARIANTS = ("ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo")
+Variant = Literal["ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo"]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    sim: SimSpec
+    estimator: EkfConfig
+    vo: VoConfig
+    variants: tuple[Variant, ...]
+    gates: tuple[Gate, ...] = field(default_factory=tuple)
+    source: str = ""
+
+    @property
+    def name(self) -> str:
+        return self.sim.name
+
+
+def load_scenario(name_or_file: str, *, seed: int | None = None) -> Scenario:
+    """Load, validate and resolve a scenario by name (``scenarios/<name>.yaml``) or path."""
+    path = find_scenario(name_or_file)
+    data = read_scenario_file(path)
+    return scenario_from_dict(data, seed=seed, source=str(path))
+
+
+def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source: str = "") -> Scenario:
+    sim = load_sim_spec(data, seed=seed)
+    est = load_ekf_config(data.get("estimator"), "estimator")
+    vo = load(VoConfig, data.get("vo"), "vo")
+    variants_data = data.get("variants", ["ekf_no_vo", "ekf_ideal_vo"])
+    if not isinstance(variants_data, list) or not variants_data:
+        raise ConfigError(f"variants: expected a non-empty list; allowed values: {', '.join(VARIANTS)}")
+    for i, v in enumerate(variants_data):
+        if v not in VARIANTS:
+            raise ConfigError(f"variants[{i}]: {v!r} is not allowed; allowed values: {', '.join(VARIANTS)}")
+    gates = tuple(load_gates(data.get("gates") or [], "gates"))
+    windows = window_names(sim)
+    for i, g in enumerate(gates):
+        for key, value in (("variant", g.variant), ("ratio_to", g.ratio_to)):
+            if value is not None and value not in variants_data:
+                raise ConfigError(
+                    f"gates[{i}].{key}: {value!r} is not a variant of this scenario; variants: "
+                    f"{', '.join(variants_data)}"
+                )
+        if g.window not in windows:
+            raise ConfigError(f"gates[{i}].window: {g.window!r} is not allowed; windows: {', '.join(windows)}")
+    return Scenario(sim, est, vo, tuple(variants_data), gates, source)
+
+
+def gps_outages(sim: SimSpec) -> list[tuple[float, float | None]]:
+    """The (t0, t1) of every GPS outage of the timeline (t1 None: until the end)."""
+    return [(e.t0_s, e.t1_s) for e in of_type(sim.timeline, GpsOutage)]
+
+
+def window_names(sim: SimSpec) -> list[str]:
+    """``full`` and one window per GPS outage (DESIGN.md §3 names)."""
+    return list(make_windows(1e9, gps_outages(sim)))

@@ -1,0 +1,141 @@
+"""The estimator variants of DESIGN.md §3, each built from a dataset's records (and rendered frames).
+
+``ekf_no_vo``: IMU + GPS + barometer. ``ekf_ideal_vo``: plus the dataset's ideal relative poses (ground
+truth with the VO's stated noise). ``ekf``: plus the long-range stereo VO on rendered frames.
+``ekf_stereo_vo``: the same VO with the long-range mechanisms off. ``vo_only``: the VO alone, chained,
+with a gyro-integration prior only (origin-aligned when scored).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from estimator.config import EkfConfig
+from estimator.pipeline import EstimatorResult, run_estimator
+from estimator.vo.config import VoConfig
+from estimator.vo.odometry import LongRangeStereoVO
+from estimator.vo.vo_only import gyro_prior, run_vo_only
+from measurements import EstimateTrack, ImuSample, RelativePose, StereoFrame
+from scenarios.streams import merge_streams, sort_by_arrival
+from sim_world.dataset import Dataset
+
+FRAME_VARIANTS = ("ekf", "ekf_stereo_vo", "vo_only")
+
+
+@dataclass(frozen=True)
+class VariantResult:
+    name: str
+    track: EstimateTrack
+    updates: list
+    counters: dict[str, int]
+    timing: dict[str, float | None]  # ekf_us_per_imu_median, vo_hz (DESIGN.md §3 keys) and more
+    nav_origin: tuple[float, float, float] | None = None
+    vo_outputs: list[RelativePose] | None = None
+
+
+def base_records(ds: Dataset, variant: str) -> list:
+    """Non-image records of a variant, in arrival order."""
+    records: list = [*ds.imu, *ds.gps, *ds.baro]
+    if variant == "ekf_ideal_vo":
+        records += ds.ideal_vo
+    return sort_by_arrival(records)
+
+
+def vo_config_for(variant: str, vo: VoConfig) -> VoConfig:
+    return replace(vo, long_range=False) if variant == "ekf_stereo_vo" else vo
+
+
+class _RecordingOdometry:
+    """Wraps the VO to keep its outputs (for the logs and rerun) and its per-frame cost."""
+
+    def __init__(self, vo: LongRangeStereoVO) -> None:
+        self.vo = vo
+        self.outputs: list[RelativePose] = []
+
+    def process(self, frame: StereoFrame, prior: RelativePose | None) -> RelativePose | None:
+        out = self.vo.process(frame, prior)
+        if out is not None:
+            self.outputs.append(out)
+        return out
+
+
+def run_ekf_variant(
+    name: str, ds: Dataset, ekf: EkfConfig, vo: VoConfig, frames: Iterable[StereoFrame] | None, progress: bool
+) -> VariantResult:
+    """One EKF variant over the dataset; frame variants also consume ``frames`` (time-ordered)."""
+    records: Iterable = base_records(ds, name)
+    odometry = None
+    if name in ("ekf", "ekf_stereo_vo"):
+        if frames is None:
+            raise ValueError(f"variant {name} needs rendered frames")
+        odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(name, vo)))
+        records = merge_streams(records, frames)
+    elif name not in ("ekf_no_vo", "ekf_ideal_vo"):
+        raise ValueError(f"{name} is not an EKF variant")
+    res: EstimatorResult = run_estimator(records, ekf, odometry, progress=False)
+    vo_ms = res.timing.get("vo_ms_per_frame_median")
+    timing = {
+        "ekf_us_per_imu_median": res.timing.get("us_per_imu_median"),
+        "vo_hz": (1000.0 / vo_ms) if vo_ms else None,
+        **{k: v for k, v in res.timing.items() if k != "us_per_imu_median"},
+    }
+    return VariantResult(
+        name, res.track, res.updates, res.counters, timing, res.nav_origin, odometry.outputs if odometry else None
+    )
+
+
+def run_vo_only_variant(
+    ds: Dataset, vo: VoConfig, ekf: EkfConfig, frames: Iterable[StereoFrame], T_nc0: np.ndarray
+) -> VariantResult:
+    """The VO alone, chained from the true initial camera pose in nav ``T_nc0``, gyro prior only."""
+    T_bc = np.asarray(ekf.vo.T_bc)
+    tee = _Tee(frames)
+    priors = _gyro_priors(ds.imu, tee, T_bc, ekf)
+    odometry = LongRangeStereoVO(vo)
+    t0 = time.perf_counter()
+    traj = run_vo_only(tee, odometry, T_nc0, priors)
+    wall = time.perf_counter() - t0
+    T_nb = traj.body_poses(T_bc)
+    n = len(traj.t_s)
+    z3 = np.zeros((n, 3))
+    track = EstimateTrack(traj.t_s, T_nb[:, :3, 3].copy(), T_nb[:, :3, :3].copy(), z3, np.full((n, 3, 3), np.nan))
+    counters = {"frames": n, "tracking_lost": int(np.sum(~traj.valid))}
+    return VariantResult(
+        "vo_only", track, [], counters, {"ekf_us_per_imu_median": None, "vo_hz": n / wall if wall else None}
+    )
+
+
+class _Tee:
+    """Iterates frames once while remembering the previous frame time (for the gyro prior)."""
+
+    def __init__(self, frames: Iterable[StereoFrame]) -> None:
+        self._it = iter(frames)
+        self.prev_t: float | None = None
+        self.cur_t: float | None = None
+
+    def __iter__(self) -> Iterator[StereoFrame]:
+        for f in self._it:
+            self.prev_t, self.cur_t = self.cur_t, f.t_s
+            yield f
+
+
+def _gyro_priors(
+    imu: Sequence[ImuSample], tee: _Tee, T_bc: np.ndarray, ekf: EkfConfig
+) -> Iterator[RelativePose | None]:
+    """One gyro-integration prior per frame (None for the first), with the gyro bias taken at rest."""
+    t_imu = np.array([s.t_s for s in imu])
+    rest = t_imu <= t_imu[0] + ekf.init.alignment_s
+    bias = np.mean([s.gyro_b_rad_s for s, r in zip(imu, rest, strict=True) if r], axis=0)
+    while True:
+        if tee.prev_t is None:
+            yield None
+            continue
+        i0 = max(int(np.searchsorted(t_imu, tee.prev_t)) - 1, 0)
+        i1 = int(np.searchsorted(t_imu, tee.cur_t)) + 1
+        yield gyro_prior(
+            imu[i0:i1], tee.prev_t, tee.cur_t, T_bc, ekf.imu.gyroscope_noise_density, ekf.init.sigma_bg_rad_s, bias
+        )

@@ -1,0 +1,140 @@
+"""``python -m sim_world.export NAME_OR_FILE --out DIR [--images] [--seed N]``: a scenario's dataset folder.
+
+The EuRoC-layout folder of DESIGN.md §3 (``sim_world.dataset``). Datasets are cached by a hash of
+everything that made them (resolved scenario, seed, simulator source): :func:`ensure_dataset` returns the
+cached folder when its stamp matches, else simulates and writes it (into a temporary folder, renamed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import yaml
+from scipy.spatial.transform import Rotation, Slerp
+
+from measurements import GroundTruthTrack, StereoFrame
+from measurements.config import ConfigError, to_dict
+from measurements.io import atomic_write_text
+from sim_world import dataset
+from sim_world.render.calibration import calibration_yaml
+from sim_world.simulate import Simulation, simulate
+from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
+
+STAMP = ".mavfusion_hash"
+DEFAULT_CACHE = Path(".cache") / "datasets"
+
+
+def write_dataset(sim: Simulation, root: Path, *, images: bool = False, progress: bool = False) -> None:
+    """Write every stream of ``sim`` under ``root`` (``root/mav0/...`` and ``root/scenario.yaml``)."""
+    spec, cfg = sim.spec, sim.spec.sensors
+    identity = {"cols": 4, "rows": 4, "data": [float(v) for v in np.eye(4).ravel()]}
+    dataset.write_imu(
+        root,
+        sim.sensors.imu.samples,
+        {"sensor_type": "imu", "T_BS": identity, "frame": "body FRD", **to_dict(cfg.imu)},
+    )
+    dataset.write_gps(root, sim.sensors.gps, {"sensor_type": "gps", **to_dict(cfg.gps), "origin": to_dict(cfg.origin)})
+    dataset.write_baro(root, sim.sensors.baro, {"sensor_type": "barometer", **to_dict(cfg.baro)})
+    dataset.write_ground_truth(
+        root,
+        sim.sensors.ground_truth,
+        {
+            "sensor_type": "ground_truth",
+            "frame": "world ENU, take-off origin; body FRD",
+            "T_BS": identity,
+            "rate_hz": cfg.ground_truth_rate_hz,
+        },
+    )
+    dataset.write_relative_poses(
+        root,
+        "ideal_vo0",
+        sim.ideal_vo,
+        {"sensor_type": "relative_pose", "frame": "left camera", **to_dict(cfg.ideal_vo)},
+    )
+    for i in (0, 1):
+        dataset.write_camera_index(
+            root, f"cam{i}", sim.camera_times_s, calibration_yaml(sim.calibration, i, spec.camera.rate_hz)
+        )
+    if images:
+        from sim_world.render.dataset import write_frames
+
+        frames = frame_stream_from_truth(spec, sim.camera_times_s, sim.sensors.ground_truth, progress=progress)
+        write_frames(frames, root / "mav0", spec.camera.rate_hz)
+    atomic_write_text(root / "scenario.yaml", yaml.safe_dump(spec.resolved, sort_keys=False))
+
+
+def frame_stream_from_truth(
+    spec: SimSpec, times_s: np.ndarray, gt: GroundTruthTrack, *, progress: bool = False
+) -> Iterator[StereoFrame]:
+    """Stereo frames at ``times_s``, rendered by a worker process from the true IMU poses (interpolated
+    from the ground truth: linear in position, slerp in attitude)."""
+    from tqdm import tqdm
+
+    from sim_world.render.stream import stream_frames
+
+    t = np.asarray(times_s, float)
+    p = np.column_stack([np.interp(t, gt.t_s, gt.p_wb_m[:, i]) for i in range(3)])
+    v = np.column_stack([np.interp(t, gt.t_s, gt.v_w_m_s[:, i]) for i in range(3)])
+    w = np.column_stack([np.interp(t, gt.t_s, gt.omega_b_rad_s[:, i]) for i in range(3)])
+    R = Slerp(gt.t_s, Rotation.from_matrix(gt.R_wb))(t).as_matrix()
+    frames = stream_frames(spec.world.render, spec.camera, spec.world.terrain, spec.seed, t, p, R, v, w)
+    return iter(tqdm(frames, total=len(t), desc="render+VO", unit="frame", disable=not progress, mininterval=1.0))
+
+
+def ensure_dataset(
+    spec: SimSpec, cache_root: Path = DEFAULT_CACHE, *, use_cache: bool = True, progress: bool = False
+) -> tuple[Path, Simulation | None]:
+    """The dataset folder for ``spec`` from the cache, or simulated now (then the Simulation is returned too)."""
+    key = spec.content_hash()
+    root = Path(cache_root) / f"{spec.name}-{key}"
+    if use_cache and (root / STAMP).is_file() and (root / STAMP).read_text().strip() == key:
+        return root, None
+    sim = simulate(spec, progress=progress)
+    root.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{root.name}.", dir=root.parent))
+    try:
+        write_dataset(sim, tmp)
+        atomic_write_text(tmp / STAMP, key + "\n")
+        if root.exists():
+            shutil.rmtree(root)
+        tmp.rename(root)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return root, sim
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m sim_world.export", description=__doc__.split("\n")[0])
+    p.add_argument("scenario", help="scenario name (scenarios/<name>.yaml) or path to a scenario file")
+    p.add_argument("--out", type=Path, required=True, help="dataset folder to write")
+    p.add_argument("--images", action="store_true", help="also render and write cam0/cam1 PNG images")
+    p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--no-progress", action="store_true")
+    args = p.parse_args(argv)
+    try:
+        spec = load_sim_spec(read_scenario_file(find_scenario(args.scenario)), seed=args.seed)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    sim = simulate(spec, progress=not args.no_progress)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_dataset(sim, args.out, images=args.images, progress=not args.no_progress)
+    n = sim.sensors
+    print(
+        f"wrote {args.out}: {len(n.imu.t_s)} IMU, {len(n.gps)} GPS, {len(n.baro)} baro, {len(sim.camera_times_s)}"
+        f" camera times{' with images' if args.images else ''};"
+        f" tracking RMSE {sim.flight.tracking.position_rmse_m:.3f} m;"
+        f" flight {sim.timing_s['flight_s']:.1f} s, sensors {sim.timing_s['sensors_s']:.1f} s"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,158 @@
+"""The simulated world's part of a scenario file: world, mission, sensors, timeline, seed.
+
+``load_sim_spec`` validates these sections (unknown keys are rejected with their path and the allowed
+keys); the scenario runner's own sections (``RUNNER_KEYS``) are validated by ``scenarios.spec``.
+The resolved spec has a canonical plain-dict form (``resolved``) that is hashed for the dataset cache and
+written as the dataset's ``scenario.yaml``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+
+from measurements.config import ConfigError, load, to_dict
+from sim_world.mission import MissionConfig, load_mission
+from sim_world.render.config import CameraConfig, RenderWorldConfig
+from sim_world.sensors.events import load_event
+from sim_world.sensors.suite import SensorSuiteConfig, load_suite_config
+from sim_world.terrain import TerrainConfig
+
+SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
+RUNNER_KEYS = frozenset({"estimator", "vo", "variants", "gates"})
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    terrain: TerrainConfig = field(default_factory=TerrainConfig)
+    render: RenderWorldConfig = field(default_factory=RenderWorldConfig)
+
+
+@dataclass(frozen=True)
+class SimSpec:
+    name: str
+    description: str
+    seed: int
+    world: WorldSpec
+    mission: MissionConfig
+    sensors: SensorSuiteConfig  # imu, gps, baro, ideal_vo, geodetic origin of the world frame
+    camera: CameraConfig
+    timeline: tuple[Any, ...]
+    physics_rate_hz: float = 500.0
+    images: Literal["stream", "cache"] = "stream"
+
+    @property
+    def resolved(self) -> dict[str, Any]:
+        """Canonical plain form of everything that makes the dataset."""
+        return {
+            "name": self.name,
+            "description": self.description,
+            "seed": self.seed,
+            "physics_rate_hz": self.physics_rate_hz,
+            "images": self.images,
+            "world": to_dict(self.world),
+            "mission": to_dict(self.mission),
+            "sensors": to_dict(self.sensors),
+            "camera": to_dict(self.camera),
+            "timeline": [{"type": type_name(e), **to_dict(e)} for e in self.timeline],
+        }
+
+    def content_hash(self) -> str:
+        """Hash of the resolved spec and of the simulator's source code (cache key)."""
+        h = hashlib.sha256(json.dumps(self.resolved, sort_keys=True).encode())
+        for root in (Path(__file__).parent, Path(__file__).parents[1] / "measurements"):
+            for src in sorted(root.rglob("*")):
+                if src.suffix in (".py", ".yaml", ".xml") and "render" not in src.parts:
+                    h.update(src.read_bytes())
+        return h.hexdigest()[:16]
+
+
+def type_name(event: Any) -> str:
+    """The timeline ``type`` key of an event dataclass."""
+    return str(event.type)
+
+
+_SIM_KEYS = ("name", "description", "seed", "world", "mission", "sensors", "timeline", "physics_rate_hz", "images")
+
+
+def load_sim_spec(data: dict[str, Any], *, seed: int | None = None) -> SimSpec:
+    """Validate and resolve the world sections of a scenario dict (runner sections are left alone)."""
+    if not isinstance(data, dict):
+        raise ConfigError("<root>: a scenario file must be a mapping")
+    allowed = set(_SIM_KEYS) | RUNNER_KEYS
+    for key in data:
+        if key not in allowed:
+            raise ConfigError(f"{key}: unknown key; allowed keys: {', '.join(sorted(allowed))}")
+    for key in ("name", "mission"):
+        if key not in data:
+            raise ConfigError(f"{key}: required key is missing")
+    name = data["name"]
+    if not isinstance(name, str) or not name:
+        raise ConfigError(f"name: expected a non-empty string, got {name!r}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise ConfigError("description: expected a string")
+    spec_seed = data.get("seed", 0) if seed is None else seed
+    if isinstance(spec_seed, bool) or not isinstance(spec_seed, int) or spec_seed < 0:
+        raise ConfigError(f"seed: expected a non-negative integer, got {spec_seed!r}")
+    world = load(WorldSpec, data.get("world"), "world")
+    mission = load_mission(data["mission"], "mission")
+    sensors_data = data.get("sensors") or {}
+    if not isinstance(sensors_data, dict):
+        raise ConfigError("sensors: expected a mapping")
+    camera = load(CameraConfig, sensors_data.get("camera"), "sensors.camera")
+    sensors = _load_suite({k: v for k, v in sensors_data.items() if k != "camera"})
+    timeline_data = data.get("timeline") or []
+    if not isinstance(timeline_data, list):
+        raise ConfigError("timeline: expected a list of events")
+    timeline = tuple(load_event(e, f"timeline[{i}]") for i, e in enumerate(timeline_data))
+    rate = data.get("physics_rate_hz", 500.0)
+    if isinstance(rate, bool) or not isinstance(rate, int | float) or not 200.0 <= rate <= 4000.0:
+        raise ConfigError(f"physics_rate_hz: {rate!r} is out of range [200, 4000]")
+    images = data.get("images", "stream")
+    if images not in ("stream", "cache"):
+        raise ConfigError(f"images: {images!r} is not allowed; allowed values: stream, cache")
+    return SimSpec(name, description, int(spec_seed), world, mission, sensors, camera, timeline, float(rate), images)
+
+
+def _load_suite(data: dict[str, Any]) -> SensorSuiteConfig:
+    try:
+        return load_suite_config(data, "sensors")
+    except ConfigError as e:
+        # The suite does not know the camera key, which this loader takes out first.
+        if "unknown key; allowed keys:" in str(e) and str(e).split(":")[0].count(".") == 1:
+            raise ConfigError(f"{e}, camera") from None
+        raise
+
+
+def find_scenario(name_or_file: str) -> Path:
+    """A scenario name from ``scenarios/`` or a path to any scenario file."""
+    p = Path(name_or_file)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        if not p.is_file():
+            raise ConfigError(f"{name_or_file}: no such scenario file")
+        return p
+    candidate = SCENARIO_DIR / f"{name_or_file}.yaml"
+    if candidate.is_file():
+        return candidate
+    known = ", ".join(known_scenarios())
+    raise ConfigError(f"unknown scenario {name_or_file!r}; known scenarios: {known}")
+
+
+def known_scenarios() -> list[str]:
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def read_scenario_file(path: Path) -> dict[str, Any]:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path}: not valid YAML: {e}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: a scenario file must be a mapping")
+    return data
