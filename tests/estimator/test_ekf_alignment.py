@@ -42,11 +42,7 @@ def test_initial_covariance_eq30_and_lever_arm() -> None:
 def test_filter_initialises_from_rest_with_configured_heading_error() -> None:
     sc = SyntheticConfig(duration_s=1.5, seed=1)
     flight = generate(sc)
-    cfg = matching_config(sc)
-    from estimator.config import EkfConfig
-    from measurements.config import load, merge, to_dict
-
-    cfg = load(EkfConfig, merge(to_dict(cfg), {"init": {"heading_error_deg": 5.0}}))
+    cfg = load(EkfConfig, merge(to_dict(matching_config(sc)), {"init": {"heading_error_deg": 5.0}}))
     ekf = Ekf(cfg)
     for r in flight.records:
         ekf.process(r)
