@@ -22,6 +22,9 @@ class RenderWorldConfig:
     object_chunks: int = field(default=12, metadata={"range": (1, 64)})  # merged meshes per side per material
     cull_distance_m: float = field(default=700.0, metadata={"range": (10.0, 1.0e5)})  # objects beyond: not drawn
     ring: bool = True  # coarse outer terrain ring for the horizon
+    # Texture minification: "trilinear" (GL default, smooth) or "bilinear" (nearest mip level: ~1.5x faster on
+    # llvmpipe from 150 m, with faint bands where the mip level changes).
+    texture_filter: Literal["trilinear", "bilinear"] = "trilinear"
     sun_azimuth_deg: float = field(default=135.0, metadata={"range": (-360.0, 360.0)})  # from east, ccw
     sun_elevation_deg: float = field(default=50.0, metadata={"range": (5.0, 90.0)})
     ambient: float = field(default=0.35, metadata={"range": (0.0, 1.0)})

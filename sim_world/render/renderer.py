@@ -36,6 +36,8 @@ class StereoRenderer:
         self._ctx = mujoco.MjrContext(m, mujoco.mjtFontScale.mjFONTSCALE_100)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._ctx)
         self._ctx.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        if world_cfg.texture_filter == "bilinear":
+            self._set_min_filter_nearest_mip()
         self._scene = mujoco.MjvScene(m, maxgeom=m.ngeom + 16)
         self._scene.stereo = mujoco.mjtStereo.mjSTEREO_SIDEBYSIDE
         self._opt = mujoco.MjvOption()
@@ -49,6 +51,15 @@ class StereoRenderer:
         self._rgb = np.empty((H, 2 * W, 3), np.uint8)
         self._depth = np.empty((H, 2 * W), np.float32)
         self._sky = SkyFill(world_cfg, self.calib.K, W, H)
+
+    def _set_min_filter_nearest_mip(self) -> None:
+        """GL_LINEAR_MIPMAP_NEAREST on the uploaded textures (MuJoCo sets trilinear and offers no option)."""
+        from OpenGL import GL  # PyOpenGL: what MuJoCo's own EGL/OSMesa context classes are built on
+
+        for tex_id in self._ctx.texture[: self._ctx.ntexture]:
+            GL.glBindTexture(GL.GL_TEXTURE_2D, int(tex_id))
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, GL.GL_LINEAR_MIPMAP_NEAREST)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
 
     def _pose_rig(self, p_w: np.ndarray, R_wb: np.ndarray) -> np.ndarray:
         """Place the rig for IMU pose (p_w, R_wb); returns R_wc of the (left) camera."""
