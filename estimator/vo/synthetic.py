@@ -109,14 +109,26 @@ def flight_poses(altitude_m: float, speed_m_s: float, n_frames: int, rate_hz: fl
 
 
 def make_sequence(
-    altitude_m: float, n_frames: int, seed: int = 0, speed_m_s: float | None = None, rate_hz: float = 10.0
+    altitude_m: float,
+    n_frames: int,
+    seed: int = 0,
+    speed_m_s: float | None = None,
+    rate_hz: float = 10.0,
+    yaw_jitter_deg: float = 0.0,
 ) -> SyntheticSequence:
-    """Rendered stereo frames at 10 Hz; texture resolution and speed scale with altitude."""
+    """Rendered stereo frames at 10 Hz; texture resolution and speed scale with altitude.
+
+    ``yaw_jitter_deg`` adds an independent random yaw (1-sigma) to every frame: aggressive rotation that
+    a constant-velocity prediction cannot follow.
+    """
     calib = default_calibration()
     m_per_px = 0.04 if altitude_m < 50.0 else 0.5
     scene = PlanarScene(ground_texture(2048, seed), m_per_px, calib)
     speed = speed_m_s if speed_m_s is not None else (3.0 if altitude_m < 50.0 else 10.0)
     T_wc = flight_poses(altitude_m, speed, n_frames, rate_hz)
+    jitter = np.random.default_rng([seed, 0x1A3]).normal(0.0, np.deg2rad(yaw_jitter_deg), n_frames)
+    for k in range(n_frames):
+        T_wc[k, :3, :3] = so3.exp(np.array([0.0, 0.0, jitter[k]])) @ T_wc[k, :3, :3]  # about world up
     T_lr = np.eye(4)
     T_lr[0, 3] = calib.baseline_m
     frames = []

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from estimator.vo import LongRangeStereoVO, VoConfig
-from estimator.vo.synthetic import SyntheticSequence, noisy_prior, relative_pose
+from estimator.vo.synthetic import SyntheticSequence, make_sequence, noisy_prior, relative_pose
 from measurements import so3
 from measurements.config import ConfigError, load
 
@@ -104,3 +104,14 @@ def test_config_loads_and_rejects_bad_keys() -> None:
         load(VoConfig, {"sigma_pix": 1.0}, "vo")
     with pytest.raises(ConfigError, match=r"vo\.reprojection_weight"):
         load(VoConfig, {"reprojection_weight": 1.5}, "vo")
+
+
+def test_fast_rotation_is_tracked_with_the_imu_prior() -> None:
+    """Sec. 3.5: random 5 deg yaw jumps every frame (~30 px image motion, no constant velocity). The
+    prior-guided search tracks every frame; without a prior most frames are lost."""
+    seq = make_sequence(10.0, 20, seed=6, yaw_jitter_deg=5.0)
+    _, with_prior, s = _run(seq, VoConfig(), with_prior=True)
+    _, without, _ = _run(seq, VoConfig())
+    assert all(o is not None for o in with_prior[1:])
+    assert s["rel_trans"] < 0.03 and s["rot_deg"] < 0.05
+    assert sum(o is None for o in without[1:]) > len(without) // 2
