@@ -1,0 +1,69 @@
+"""The runner's command line: listing, bad usage (exit 2), a cheap end-to-end run, gate failure (exit 1)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from scenarios.run import EXIT_GATE_FAILED, EXIT_OK, EXIT_USAGE, main
+
+CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
+
+
+def test_list(capsys) -> None:
+    assert main(["--list"]) == EXIT_OK
+    out = capsys.readouterr().out
+    assert "gps_outage_500s" in out and "Table 2" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["nope"], "unknown scenario 'nope'; known scenarios:"),
+        ([], "name a scenario"),
+        (["ci_outage", "--variants", "ekf,kalman"], "--variants"),
+    ],
+)
+def test_bad_usage_exits_2(argv, message, capsys) -> None:
+    assert main(argv) == EXIT_USAGE
+    assert message in capsys.readouterr().err
+
+
+def test_bad_flag_exits_2(capsys) -> None:
+    with pytest.raises(SystemExit) as e:
+        main(["ci_outage", "--frobnicate"])
+    assert e.value.code == EXIT_USAGE
+
+
+def test_malformed_file_exits_2(tmp_path, capsys) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(CHEAP + "sensors: {gps: {rate_hz: -4}}\n")
+    assert main([str(path)]) == EXIT_USAGE
+    assert "sensors.gps.rate_hz" in capsys.readouterr().err
+
+
+def test_end_to_end_without_images_and_gate_failure(tmp_path, capsys) -> None:
+    path = tmp_path / "cheap.yaml"
+    gates = (
+        "gates:\n"
+        "  - {variant: ekf_ideal_vo, window: gps_outage, metric: rmse_m.x, threshold: 50.0}\n"
+        "  - {variant: ekf_no_vo, window: full, metric: rmse_m.z, threshold: 1.0e-6}\n"
+    )
+    path.write_text(CHEAP + "variants: [ekf_no_vo, ekf_ideal_vo]\n" + gates)
+    out = tmp_path / "run"
+    rc = main([str(path), "--out", str(out), "--no-progress", "--rerun"])
+    text = capsys.readouterr().out
+    assert rc == EXIT_GATE_FAILED
+    assert "FAIL ekf_no_vo/full rmse_m.z" in text
+    doc = json.loads((out / "metrics.json").read_text())
+    assert set(doc) >= {"scenario", "seed", "wall_s", "passed", "variants", "gates"}
+    assert doc["passed"] is False and [g["passed"] for g in doc["gates"]] == [True, False]
+    w = doc["variants"]["ekf_ideal_vo"]["windows"]
+    assert set(w) == {"full", "gps_outage"} and (w["gps_outage"]["t0"], w["gps_outage"]["t1"]) == (40.0, 60.0)
+    for key in ("rmse_m", "ate_rmse_m", "nees_pos_mean", "within_3sigma"):
+        assert key in w["full"]
+    assert doc["variants"]["ekf_no_vo"]["timing"]["ekf_us_per_imu_median"] > 0
+    for f in ("report.md", "ground_truth.tum", "ekf_no_vo.tum", "ekf_ideal_vo.tum", "run.rrd"):
+        assert (out / f).is_file(), f
+    assert any((out / "plots").glob("*.png"))
