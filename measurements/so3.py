@@ -81,27 +81,30 @@ def project(R: np.ndarray) -> np.ndarray:
 
 
 def quat_xyzw_from_R(R: np.ndarray) -> np.ndarray:
-    """Hamilton quaternion (x, y, z, w), w >= 0, from one (3,3) or many (N,3,3) rotation matrices."""
-    Rs = np.asarray(R, dtype=float).reshape(-1, 3, 3)
-    tr = np.trace(Rs, axis1=1, axis2=2)
-    q = np.empty((Rs.shape[0], 4))
-    # Shepperd's method, branch per row for numerical stability.
-    d = np.stack([Rs[:, 0, 0], Rs[:, 1, 1], Rs[:, 2, 2], tr], axis=1)
-    k = np.argmax(d, axis=1)
-    for i in range(Rs.shape[0]):
-        m = Rs[i]
-        if k[i] == 3:
-            s = 2.0 * np.sqrt(1.0 + tr[i])
-            q[i] = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s]
-        elif k[i] == 0:
-            s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-            q[i] = [0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
-        elif k[i] == 1:
-            s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-            q[i] = [(m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
-        else:
-            s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-            q[i] = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
+    """Hamilton quaternion (x, y, z, w), w >= 0, from one (3,3) or many (N,3,3) rotation matrices.
+
+    Shepperd's method, vectorised: per row the largest of (trace, R00, R11, R22) picks the stable branch.
+    """
+    m = np.asarray(R, dtype=float).reshape(-1, 3, 3)
+    tr = np.trace(m, axis1=1, axis2=2)
+    k = np.argmax(np.stack([m[:, 0, 0], m[:, 1, 1], m[:, 2, 2], tr], axis=1), axis=1)
+    d21, d02, d10 = m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]
+    s01, s02, s12 = m[:, 0, 1] + m[:, 1, 0], m[:, 0, 2] + m[:, 2, 0], m[:, 1, 2] + m[:, 2, 1]
+    diag = np.stack(
+        [1.0 + m[:, 0, 0] - m[:, 1, 1] - m[:, 2, 2], 1.0 + m[:, 1, 1] - m[:, 0, 0] - m[:, 2, 2],
+         1.0 + m[:, 2, 2] - m[:, 0, 0] - m[:, 1, 1], 1.0 + tr], axis=1
+    )  # fmt: skip
+    s = 2.0 * np.sqrt(np.clip(diag[np.arange(len(k)), k], 1e-300, None))
+    cand = np.stack(
+        [
+            np.stack([0.25 * s, s01 / s, s02 / s, d21 / s], axis=1),
+            np.stack([s01 / s, 0.25 * s, s12 / s, d02 / s], axis=1),
+            np.stack([s02 / s, s12 / s, 0.25 * s, d10 / s], axis=1),
+            np.stack([d21 / s, d02 / s, d10 / s, 0.25 * s], axis=1),
+        ],
+        axis=0,
+    )
+    q = cand[k, np.arange(len(k))]
     q[q[:, 3] < 0] *= -1.0
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     return q[0] if np.asarray(R).ndim == 2 else q
