@@ -39,6 +39,8 @@ class VoConfig:
     lm_iterations: int = field(default=10, metadata=_r(1, 100))
     min_variance_factor: float = field(default=0.1, metadata=_r(0.0, None))  # floor of the a-posteriori factor
     min_inliers: int = field(default=15, metadata=_r(6, None))
+    prior_floor_sigma_m: float = field(default=0.005, metadata=_r(0.0, None))  # added to the prior's sigmas,
+    prior_floor_sigma_rad: float = field(default=5e-4, metadata=_r(0.0, None))  # so it never pins the pose
     # mode switch and keyframes (Sec. 3.1)
     long_range_depth_ratio: float = field(default=100.0, metadata=_r(1.0, None))  # median depth / baseline
     stereo_min_disparity_px: float = field(default=3.0, metadata=_r(0.0, None))  # direct triangulation, stereo mode

@@ -95,7 +95,11 @@ class LongRangeStereoVO:
         if len(slots) < c.min_inliers:
             return None
         T_c0m = inv_T(self._T_mc)
-        pose_prior = prior_in_tracking_chart(prior, T_c0m) if prior is not None else None
+        pose_prior = (
+            prior_in_tracking_chart(prior, T_c0m, c.prior_floor_sigma_m, c.prior_floor_sigma_rad)
+            if prior is not None
+            else None
+        )
         T_c1m_pred = (
             make_T(pose_prior.R_cm, pose_prior.t_cm) if pose_prior is not None else inv_T(self._T_rel_last) @ T_c0m
         )

@@ -28,11 +28,20 @@ def _prior_jacobian(R_c0c1: np.ndarray) -> np.ndarray:
     return A
 
 
-def prior_in_tracking_chart(prior: RelativePose, T_c0m: np.ndarray) -> PosePrior:
-    """Predicted T_c1m = (T_c0c1)^-1 T_c0m with its information over X = (dtheta, dt)."""
+def prior_in_tracking_chart(
+    prior: RelativePose, T_c0m: np.ndarray, floor_sigma_m: float = 0.0, floor_sigma_rad: float = 0.0
+) -> PosePrior:
+    """Predicted T_c1m = (T_c0c1)^-1 T_c0m with its information over X = (dtheta, dt).
+
+    The floor variances are added to the prior's covariance first, so that an overconfident prior cannot
+    pin the pose.
+    """
+    if prior.cov.shape != (6, 6) or not np.all(np.isfinite(prior.cov)):
+        raise ValueError(f"prior.cov: expected a finite 6x6 covariance, got shape {prior.cov.shape}")
     T_c1m = inv_T(make_T(prior.R_c0c1, prior.p_c0c1_m)) @ T_c0m
     A = _prior_jacobian(prior.R_c0c1)
-    cov = A @ prior.cov @ A.T
+    floor = np.diag([floor_sigma_m**2] * 3 + [floor_sigma_rad**2] * 3)
+    cov = A @ (prior.cov + floor) @ A.T
     return PosePrior(T_c1m[:3, :3], T_c1m[:3, 3], np.linalg.pinv(0.5 * (cov + cov.T)))
 
 
