@@ -63,6 +63,10 @@ class StereoRenderer:
 
     def _pose_rig(self, p_w: np.ndarray, R_wb: np.ndarray) -> np.ndarray:
         """Place the rig for IMU pose (p_w, R_wb); returns R_wc of the (left) camera."""
+        if p_w.shape != (3,) or not np.isfinite(p_w).all():
+            raise ValueError(f"p_w must be 3 finite metres (world ENU), got {p_w!r}")
+        if R_wb.shape != (3, 3) or not np.isfinite(R_wb).all() or np.abs(R_wb.T @ R_wb - np.eye(3)).max() > 1e-6:
+            raise ValueError(f"R_wb must be a 3x3 rotation matrix (body FRD in world ENU), got {R_wb!r}")
         T_bc = self.calib.T_bc
         R_wc = R_wb @ T_bc[:3, :3]
         p_wc = p_w + R_wb @ T_bc[:3, 3]

@@ -88,3 +88,11 @@ def test_right_image_is_the_left_shifted_by_fx_B_over_Z(default_renderer, terrai
     err_unwarped = np.median(np.abs(right - left)[ok])
     assert err_warped < 2.0
     assert err_warped < 0.3 * err_unwarped
+
+
+def test_bad_poses_are_refused_with_their_name(marker_scene):
+    r, _ = marker_scene
+    with pytest.raises(ValueError, match="p_w must be"):
+        r.render(0.0, np.array([0.0, np.nan, 10.0]), R_WB)
+    with pytest.raises(ValueError, match="R_wb must be a 3x3 rotation"):
+        r.render(0.0, P_W, 2.0 * R_WB)
