@@ -61,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  propagation per IMU sample, median       {out['imu_us_median']:8.1f} us")
     print(f"  per IMU sample incl. updates, median/1 s {out['us_per_imu_median']:8.1f} us")
     print(f"  per IMU sample incl. updates, mean       {out['us_per_imu_mean']:8.1f} us")
+    print(f"  per IMU sample incl. updates, CPU time   {out['cpu_us_per_imu_mean']:8.1f} us (thread CPU, mean)")
     for sensor in ("gps", "baro", "vo"):
         key = f"{sensor}_update_us_median"
         if key in out:

@@ -135,7 +135,8 @@ class Ekf:
         """Propagate to ``s.t_s`` with the sample (Eq. 18, 29); fuse pending events that it covers."""
         gyro = np.asarray(s.gyro_b_rad_s, dtype=float)
         accel = np.asarray(s.accel_b_m_s2, dtype=float)
-        if gyro.shape != (3,) or accel.shape != (3,) or not _finite(s.t_s, gyro, accel):
+        # a NaN/inf anywhere makes the dot product non-finite (one cheap check on the hot path)
+        if gyro.shape != (3,) or accel.shape != (3,) or not (math.isfinite(s.t_s) and np.isfinite(gyro @ accel)):
             self.count("imu_nan")
             return
         if not self._in_order("imu", s.t_s):
@@ -368,9 +369,9 @@ class Ekf:
         if dt <= 0.0:
             return x, P
         n = max(1, math.ceil(dt / self.config.imu.max_dt_s - 1e-9))
-        for _ in range(n):
-            x, P = self.helper.propagate(x, P, gyro, accel, dt / n)
-        return x._replace(t_s=t1), P
+        for i in range(1, n + 1):
+            x, P = self.helper.propagate(x, P, gyro, accel, dt / n, t1 if i == n else t0 + i * dt / n)
+        return x, P
 
     def _apply(self, ev: _Event, x: NavState, P: np.ndarray) -> tuple[NavState, np.ndarray, UpdateRecord | None]:
         cfg, helper = self.config, self.helper

@@ -89,7 +89,9 @@ def run_estimator(
     ``timing`` (µs unless named _ms): ``imu_us_median`` (propagation of one sample),
     ``us_per_imu_median`` / ``us_per_imu_mean`` (all EKF work incl. updates and re-integration per IMU
     sample, median over 1 s windows / overall), ``<sensor>_update_us_median`` (one record incl. its
-    re-integration), ``vo_ms_per_frame_median`` (odometry.process), ``wall_s``.
+    re-integration), ``vo_ms_per_frame_median`` (odometry.process), ``wall_s``; ``cpu_us_per_imu_mean``:
+    this thread's CPU time for the whole run (EKF and bookkeeping, odometry excluded) per IMU sample, which
+    does not count time spent waiting for a core on a loaded machine.
     """
     ekf = Ekf(config)
     log = _TrackLog()
@@ -98,7 +100,7 @@ def run_estimator(
     t_other: list[tuple[float, float]] = []  # (data time, seconds) of non-IMU EKF work
     prev_frame_t: float | None = None
     clock = time.perf_counter
-    wall0 = clock()
+    wall0, cpu0 = clock(), time.thread_time()
     for rec in tqdm(records, disable=not progress, unit="rec", mininterval=1.0):
         t0 = clock()
         if isinstance(rec, ImuSample):
@@ -133,10 +135,14 @@ def run_estimator(
         cost[sensor].append(dt)
         t_other.append((getattr(rec, "t_s", np.nan) if not isinstance(rec, RelativePose) else rec.t_to_s, dt))
     ekf.flush()
+    cpu_s = time.thread_time() - cpu0
     ekf.counters["covariance_repairs"] = ekf.helper.repairs
     track, P_diag = log.track()
     updates = sorted(ekf.updates, key=lambda u: u.t_s)
     timing = _timing(cost, t_imu, t_other, clock() - wall0)
+    timing["cpu_s"] = cpu_s
+    if t_imu:
+        timing["cpu_us_per_imu_mean"] = (cpu_s - sum(cost["frame"])) / len(t_imu) * 1e6
     return EstimatorResult(track, updates, dict(sorted(ekf.counters.items())), timing, ekf.nav_origin, P_diag)
 
 

@@ -19,46 +19,54 @@ from estimator.rotation import exp_so3
 from estimator.state import IDX, NavState
 
 
-def _skew_into(M: np.ndarray, v: np.ndarray, scale: float) -> None:
-    """M[:] = scale * [v]x (in place)."""
-    x, y, z = scale * v[0], scale * v[1], scale * v[2]
-    M[0, 0] = M[1, 1] = M[2, 2] = 0.0
-    M[0, 1], M[0, 2], M[1, 0], M[1, 2], M[2, 0], M[2, 1] = -z, y, z, -x, -y, x
-
-
 def integrate(
-    x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray
+    x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None = None
 ) -> tuple[NavState, np.ndarray]:
-    """One IMU step of the nominal state (Eq. 18 as corrected above); returns (state, exp([w dt]x))."""
+    """One IMU step of the nominal state (Eq. 18 as corrected above) to ``t_new`` (default t + dt).
+
+    Returns (state, exp([w dt]x)).
+    """
     w = gyro_b - x.b_g
     f = accel_b - x.b_a
     h = 0.5 * dt
-    E_half = exp_so3(w[0] * h, w[1] * h, w[2] * h)
+    wx, wy, wz = w.tolist()
+    E_half = exp_so3(wx * h, wy * h, wz * h)
+    E = E_half @ E_half
     R = x.R_nb
-    R_mid = R @ E_half
-    R_new = R_mid @ E_half
-    a_n = R_mid @ f + g_n
+    R_new = R @ E
+    a_n = (R @ E_half) @ f + g_n
     v_n = R @ x.v_b
-    p_new = x.p_n + v_n * dt + a_n * (h * dt)
-    v_b_new = R_new.T @ (v_n + a_n * dt)
+    p_new = x.p_n + (v_n + a_n * h) * dt
+    v_b_new = (v_n + a_n * dt) @ R_new  # R_new^T (v_n + a_n dt)
     x_new = NavState(
-        x.t_s + dt, p_new, R_new, v_b_new, x.b_g, x.b_a, x.p_l, x.R_l, x.t_clone_s, w, x.T_vo, x.gps_rejections
+        x.t_s + dt if t_new is None else t_new,
+        p_new,
+        R_new,
+        v_b_new,
+        x.b_g,
+        x.b_a,
+        x.p_l,
+        x.R_l,
+        x.t_clone_s,
+        w,
+        x.T_vo,
+        x.gps_rejections,
     )
-    return x_new, E_half @ E_half
+    return x_new, E
 
 
 class ErrorJacobians:
     """Preallocated J_S (21x21, Eq. 22, 25, 27) and L = J_W sqrt(Q) (21x12, Eq. 24, 25, 28).
 
-    ``fill`` writes only the blocks that change, so that Eq. 29 becomes P' = J P J^T + L L^T. With
+    ``fill`` writes only the entries that change, so that Eq. 29 becomes P' = J P J^T + L L^T. With
     Q(k) = diag(sigma^2) / dt (continuous densities sampled at dt), L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma.
+    The skew-symmetric blocks are written as 18 (J) and 6 (L) scattered entries in one assignment each.
     """
 
     def __init__(self, sigma_g: float, sigma_a: float, sigma_bg: float, sigma_ba: float) -> None:
         self.J = np.eye(IDX.dim)
         self.L = np.zeros((IDX.dim, 12))
         self._sigma_g = sigma_g
-        self._S = np.zeros((3, 3))
         self._dt = -1.0
         self._rdt = 0.0
         d = np.arange(3)
@@ -67,24 +75,32 @@ class ErrorJacobians:
         self._L_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d])
         self._L_cols = np.arange(12)
         self._L_sig = np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3)
+        # off-diagonal entries (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v]
+        off_r, off_c = np.array([0, 0, 1, 1, 2, 2]), np.array([1, 2, 0, 2, 0, 1])
+        v0 = IDX.v.start
+        rows = np.concatenate([v0 + off_r] * 3)
+        cols = np.concatenate([IDX.bg.start + off_c, IDX.theta.start + off_c, IDX.v.start + off_c])
+        self._skew_J = rows * IDX.dim + cols  # flat indices (ndarray.put is the cheapest scatter)
+        self._skew_L = (v0 + off_r) * 12 + off_c
 
     def fill(
         self, R_nb: np.ndarray, v_b: np.ndarray, w_b: np.ndarray, E: np.ndarray, dt: float, g_n: np.ndarray
     ) -> None:
         """Jacobians at the start of a step (R_nb, v_b), rate ``w_b`` over it and ``E = exp([w_b dt]x)``."""
-        J, L, S = self.J, self.L, self._S
-        p, th, vv = IDX.p, IDX.theta, IDX.v
+        J = self.J
         if abs(dt - self._dt) > 1e-12 * dt:
             self._fill_constant(dt)
-        _skew_into(S, v_b, dt)  # [v_b]x dt
-        J[p, th] = -(R_nb @ S)  # -R [v_b]x dt
-        J[p, vv] = R_nb * dt
-        J[th, th] = E.T  # exp(-[w dt]x) ~= I - [w]x dt
-        J[vv, IDX.bg] = -S  # -[v_b]x dt
-        _skew_into(J[vv, th], R_nb.T @ g_n, dt)  # [R^T g]x dt
-        _skew_into(J[vv, vv], w_b, -dt)  # I - [w]x dt
-        J[6, 6] = J[7, 7] = J[8, 8] = 1.0
-        _skew_into(L[vv, 0:3], v_b, -self._sigma_g * self._rdt)  # -[v_b]x n_g
+        vx, vy, vz = (v_b * dt).tolist()
+        gx, gy, gz = (g_n @ R_nb * dt).tolist()  # R^T g dt
+        wx, wy, wz = (w_b * dt).tolist()
+        S = np.array([[0.0, -vz, vy], [vz, 0.0, -vx], [-vy, vx, 0.0]])  # [v_b]x dt
+        J[IDX.p, IDX.theta] = -(R_nb @ S)  # -R [v_b]x dt
+        J[IDX.p, IDX.v] = R_nb * dt
+        J[IDX.theta, IDX.theta] = E.T  # exp(-[w dt]x) ~= I - [w]x dt
+        # J[v, bg] = -[v_b]x dt, J[v, theta] = [R^T g]x dt, J[v, v] = I - [w]x dt (off-diagonal entries)
+        J.put(self._skew_J, (vz, -vy, -vz, vx, vy, -vx, -gz, gy, gz, -gx, -gy, gx, wz, -wy, -wz, wx, wy, -wx))
+        c = -self._sigma_g * self._rdt / dt  # L[v, n_g] = -[v_b]x sigma_g sqrt(dt)
+        self.L.put(self._skew_L, (-vz * c, vy * c, vz * c, -vx * c, -vy * c, vx * c))
 
     def _fill_constant(self, dt: float) -> None:
         """The diagonal blocks that depend on dt only (written element-wise: this runs on every partial step)."""

@@ -50,10 +50,16 @@ class StateHelper:
         self.repairs = 0
 
     def propagate(
-        self, x: NavState, P: np.ndarray, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float
+        self,
+        x: NavState,
+        P: np.ndarray,
+        gyro_b: np.ndarray,
+        accel_b: np.ndarray,
+        dt: float,
+        t_new: float | None = None,
     ) -> tuple[NavState, np.ndarray]:
         """Nominal step (Eq. 18) and P' = J P J^T + J_W Q J_W^T (Eq. 22-25, 27-29); the clone stays put."""
-        x_new, E = integrate(x, gyro_b, accel_b, dt, self.g_n)
+        x_new, E = integrate(x, gyro_b, accel_b, dt, self.g_n, t_new)
         jac = self._jac
         jac.fill(x.R_nb, x.v_b, x_new.omega_b, E, dt, self.g_n)
         J, L = jac.J, jac.L
