@@ -37,7 +37,7 @@ CLASS_LOOK = np.array(
     ],
     dtype=np.float32,
 )
-_VERSION = 2  # bump when the generator changes: invalidates cached textures
+_VERSION = 4  # bump when the generator changes: invalidates cached textures
 _BAND = 512
 _LOOK_KEYS = ("texture", "seed", "texture_px", "repeat_tile_px", "field_patches", "roads")  # what the look depends on
 
@@ -74,6 +74,9 @@ def _generate(cfg: RenderWorldConfig, size_m: float) -> TerrainLook:
     L = max(64, N // 8)
     rng = stream(cfg.seed, "render_texture")
     labels, cell_class = _patches(rng, cfg.field_patches, L)
+    classes = cell_class[labels].astype(np.uint8)
+    if cfg.texture == "repetitive":
+        return TerrainLook(_repetitive(rng, cfg, N, size_m / N), classes, (), size_m)
     P = cell_class.size
     look = CLASS_LOOK[cell_class]
     angle = rng.uniform(0.0, np.pi, P)
@@ -88,19 +91,31 @@ def _generate(cfg: RenderWorldConfig, size_m: float) -> TerrainLook:
         "ky": (wavenumber * np.sin(angle)).astype(np.float32),
     }
     octaves = _octave_grids(rng, size_m, N)
-    rows = N if cfg.texture == "natural" else min(cfg.repeat_tile_px, N)
-    tex = np.empty((rows, N), np.uint8)
-    for r0 in range(0, rows, _BAND):
-        r1 = min(rows, r0 + _BAND)
+    tex = np.empty((N, N), np.uint8)
+    for r0 in range(0, N, _BAND):
+        r1 = min(N, r0 + _BAND)
         tex[r0:r1] = _band(rng, r0, r1, N, L, labels, cells, octaves)
-    classes = cell_class[labels].astype(np.uint8)
-    if cfg.texture == "repetitive":
-        tile = tex[: cfg.repeat_tile_px, : cfg.repeat_tile_px]
-        reps = -(-N // tile.shape[0])
-        return TerrainLook(np.ascontiguousarray(np.tile(tile, (reps, reps))[:N, :N]), classes, (), size_m)
     roads = _roads(rng, cfg.roads, size_m)
     _draw_roads(tex, roads, size_m)
     return TerrainLook(tex, classes, roads, size_m)
+
+
+def _repetitive(rng: np.random.Generator, cfg: RenderWorldConfig, N: int, texel_m: float) -> np.ndarray:
+    """A seamless (periodic) meadow-like tile repeated over the whole texture: the same texture everywhere.
+
+    The tile is white noise band-passed in the Fourier domain (wavelengths 1.5 m to the tile size, amplitude
+    ~ wavelength**0.5), so it wraps without seams; plus per-texel grain as in the natural look.
+    """
+    T = min(cfg.repeat_tile_px, N)
+    f = np.hypot(*np.meshgrid(np.fft.fftfreq(T), np.fft.fftfreq(T)))  # cycles per texel
+    lam_m = texel_m / np.maximum(f, 1e-12)
+    gain = np.where((lam_m >= 1.5) & (f > 0), lam_m**0.5, 0.0)
+    field = np.fft.ifft2(np.fft.fft2(rng.standard_normal((T, T))) * gain).real
+    field *= 22.0 / max(field.std(), 1e-9)
+    look = CLASS_LOOK[MEADOW]
+    tile = np.clip(look[0] + field + look[4] * rng.standard_normal((T, T)), 8.0, 247.0).astype(np.uint8)
+    reps = -(-N // T)
+    return np.ascontiguousarray(np.tile(tile, (reps, reps))[:N, :N])
 
 
 def _patches(rng: np.random.Generator, n: int, L: int) -> tuple[np.ndarray, np.ndarray]:
