@@ -33,7 +33,13 @@ STAGES = ("detection", "stereo_matching", "tracking", "optimisation", "mapping")
 
 
 class LongRangeStereoVO:
-    """Implements ``estimator.odometry.FrameOdometry``: ``process(frame, prior) -> RelativePose | None``."""
+    """Implements ``estimator.odometry.FrameOdometry``: ``process(frame, prior) -> RelativePose | None``.
+
+    Output ``counts``: ``features`` tracked plus newly detected in this frame, ``matches`` inliers with a
+    right-image match, ``inliers`` of the pose optimisation, ``map_points`` converged/triangulated landmarks
+    (candidates excluded), ``keyframes`` in the window. ``tracking_losses`` counts loss events,
+    ``timings_s`` accumulates the wall time of each stage in ``STAGES``.
+    """
 
     def __init__(self, config: VoConfig | None = None) -> None:
         self.config = config if config is not None else VoConfig()
@@ -104,28 +110,7 @@ class LongRangeStereoVO:
             make_T(pose_prior.R_cm, pose_prior.t_cm) if pose_prior is not None else inv_T(self._T_rel_last) @ T_c0m
         )
         R0, t0 = T_c1m_pred[:3, :3], T_c1m_pred[:3, 3]
-        with self._timer("tracking"):
-            P_c = m.P_m[slots] @ R0.T + t0
-            front = P_c[:, 2] > 0.5
-            P_c[~front] = [0.0, 0.0, 1.0]
-            proj = cam.project(P_c)
-            uv_pred = np.where(front[:, None], proj[:, :2], m.uv[slots])
-            uv, ok = track_klt(
-                self._prev_left, frame.left, m.uv[slots], uv_pred, c.klt_window_px, c.klt_levels, c.search_radius_px
-            )
-            ok &= front
-        idx, uv = slots[ok], uv[ok]
-        with self._timer("stereo_matching"):
-            fb = cam.fx_px * cam.baseline_m
-            margin = c.stereo_search_margin_px + np.where(m.is_map[idx], 0.0, 3.0 * fb * np.sqrt(m.var_rho[idx]))
-            d_pred = proj[ok, 0] - proj[ok, 2]
-            d_lo = np.clip(d_pred - margin, -2.0, c.max_disparity_px)
-            d_hi = np.clip(d_pred + margin, 0.0, c.max_disparity_px)
-            disparity = match_rows(
-                frame.left, frame.right, uv, d_lo, d_hi, c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey
-            )
-        has_right = np.isfinite(disparity)
-        obs = np.column_stack([uv, uv[:, 0] - np.nan_to_num(disparity)])
+        idx, obs, has_right, disparity = self._match_landmarks(frame, cam, slots, R0, t0)
         if len(idx) < c.min_inliers:
             return None
         with self._timer("optimisation"):
@@ -137,7 +122,7 @@ class LongRangeStereoVO:
         T_mc = inv_T(make_T(res.R_cm, res.t_cm))
         keep = idx[res.inliers]
         m.remove(np.setdiff1d(slots, keep))
-        m.uv[keep] = uv[res.inliers]
+        m.uv[keep] = obs[res.inliers, :2]
         obs, has_right, disparity = obs[res.inliers], has_right[res.inliers], disparity[res.inliers]
         with self._timer("mapping"):
             if c.long_range:
@@ -163,6 +148,40 @@ class LongRangeStereoVO:
             t_from_s=self._t_prev, t_to_s=frame.t_s, R_c0c1=T_c0c1[:3, :3], p_c0c1_m=T_c0c1[:3, 3], cov=cov,
             t_arrival_s=frame.t_arrival_s, mode=self.mode, counts=counts,
         )  # fmt: skip
+
+    def _match_landmarks(
+        self, frame: StereoFrame, cam: StereoCamera, slots: np.ndarray, R0: np.ndarray, t0: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Frame-to-map matching guided by the predicted pose (Sec. 3.5), then stereo matching along rows.
+
+        Each landmark is tracked by KLT from its last pixel, starting at its projection from the predicted
+        pose (R0, t0) and kept within ``search_radius_px`` of it; its right match is searched around the
+        predicted disparity (widened by the candidate's inverse-depth sigma). Returns the tracked slots,
+        (u_l, v_l, u_r) observations, whether u_r was found, and the disparity (NaN where not).
+        """
+        c, m = self.config, self.map
+        with self._timer("tracking"):
+            P_c = m.P_m[slots] @ R0.T + t0
+            front = P_c[:, 2] > 0.5
+            P_c[~front] = [0.0, 0.0, 1.0]
+            proj = cam.project(P_c)
+            uv_pred = np.where(front[:, None], proj[:, :2], m.uv[slots])
+            uv, ok = track_klt(
+                self._prev_left, frame.left, m.uv[slots], uv_pred, c.klt_window_px, c.klt_levels, c.search_radius_px
+            )
+            ok &= front
+        idx, uv = slots[ok], uv[ok]
+        with self._timer("stereo_matching"):
+            fb = cam.fx_px * cam.baseline_m
+            margin = c.stereo_search_margin_px + np.where(m.is_map[idx], 0.0, 3.0 * fb * np.sqrt(m.var_rho[idx]))
+            d_pred = proj[ok, 0] - proj[ok, 2]
+            d_lo = np.clip(d_pred - margin, -2.0, c.max_disparity_px)
+            d_hi = np.clip(d_pred + margin, 0.0, c.max_disparity_px)
+            disparity = match_rows(
+                frame.left, frame.right, uv, d_lo, d_hi, c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey
+            )
+        has_right = np.isfinite(disparity)
+        return idx, np.column_stack([uv, uv[:, 0] - np.nan_to_num(disparity)]), has_right, disparity
 
     def _set_mode(self, depth_baseline_ratio: float) -> None:
         """Sec. 3.1: long-range (monocular-like) mode when the depth-to-baseline ratio is large."""
