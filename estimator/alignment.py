@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from estimator.config import InitConfig
-from estimator.state import IDX, NavState
+from estimator.state import IDX, GpsRecovery, NavState
 from measurements import so3
 
 
@@ -33,6 +33,7 @@ def initial_state(
     p = -R @ t_bg_m
     b_g = np.asarray(gyro_mean_b, float).copy() if cfg.gyro_bias_from_rest else np.zeros(3)
     x = NavState(t_s, p, R, np.zeros(3), b_g, np.zeros(3), p.copy(), R.copy(), t_s, np.zeros(3))
+    x = x._replace(gps=GpsRecovery(last_accept_t_s=t_s))  # the first fix made the nav origin
     P = np.zeros((IDX.dim, IDX.dim))
     s_h = max(cfg.sigma_p_m, h_acc_m)
     P[IDX.p, IDX.p] = np.diag([s_h**2, s_h**2, cfg.sigma_p_m**2])

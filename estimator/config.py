@@ -61,8 +61,12 @@ class GpsConfig:
     good_sats: int = field(default=8, metadata={"range": (1, None)})  # fewer: sigmas inflated by good/num
     sigma_pos_floor_m: float = field(default=0.3, metadata={"range": _POS})
     sigma_vel_floor_m_s: float = field(default=0.05, metadata={"range": _POS})
+    # Recovery: after recovery_rejections consecutive chi2 rejections of trusted fixes (h_acc <=
+    # recovery_max_h_acc_m, num_sats >= good_sats) reset position/velocity to GPS, but only for a streak that
+    # began at least recovery_min_outage_s after the last accepted fix (an outage, not a multipath jump).
     recovery_rejections: int = field(default=5, metadata={"range": (0, None)})  # 0: no recovery reset
-    recovery_max_h_acc_m: float = field(default=5.0, metadata={"range": _POS})  # only trusted fixes count
+    recovery_max_h_acc_m: float = field(default=5.0, metadata={"range": _POS})
+    recovery_min_outage_s: float = field(default=5.0, metadata={"range": (0.0, None)})
 
 
 @dataclass(frozen=True)

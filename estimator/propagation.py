@@ -50,7 +50,7 @@ def integrate(
         x.t_clone_s,
         w,
         x.T_vo,
-        x.gps_rejections,
+        x.gps,
     )
     return x_new, E
 

@@ -37,6 +37,14 @@ class _Index:
 IDX = _Index()
 
 
+class GpsRecovery(NamedTuple):
+    """Book-keeping of the GPS recovery policy (part of the state, so that re-integration replays it)."""
+
+    rejections: int = 0  # consecutive chi-square rejections of trusted fixes
+    last_accept_t_s: float = -np.inf  # time of the last accepted fix (or of initialisation)
+    armed: bool = False  # the streak began after an outage: it may end in a reset
+
+
 class NavState(NamedTuple):
     """Nominal state at ``t_s`` (arrays are never modified in place: a new NavState per step)."""
 
@@ -51,7 +59,7 @@ class NavState(NamedTuple):
     t_clone_s: float  # time of the clone
     omega_b: np.ndarray  # (3,) bias-corrected angular rate of the last IMU sample, rad/s
     T_vo: tuple[np.ndarray, np.ndarray] | None = None  # (p_n, R_nb) of the pseudo-absolute VO chain
-    gps_rejections: int = 0  # consecutive chi-square rejections of trusted GPS fixes (recovery policy)
+    gps: GpsRecovery = GpsRecovery()  # GPS recovery policy book-keeping
 
     @property
     def v_n(self) -> np.ndarray:
@@ -73,7 +81,7 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
         x.t_clone_s,
         x.omega_b - dx[IDX.bg],  # the last rate, re-corrected with the new gyro bias
         x.T_vo,
-        x.gps_rejections,
+        x.gps,
     )
 
 

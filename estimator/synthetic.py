@@ -52,6 +52,7 @@ class SyntheticConfig:
     gps_speed_acc_m_s: float = 0.1
     gps_num_sats: int = 10
     gps_outage_s: tuple[float, float] | None = None  # [t0, t1) without fixes
+    gps_jump: tuple[float, float, float, float, float] | None = None  # (t0, t1, dn, de, dd): multipath offset [m]
     t_bg_m: tuple[float, float, float] = (0.1, 0.0, -0.2)
     origin: tuple[float, float, float] = (40.43, -76.57, 150.0)  # lat, lon, ellipsoidal height
     baro_rate_hz: float = 20.0
@@ -198,6 +199,9 @@ def _gps(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, in
     v_ant = k["v"] + np.einsum("nij,nj->ni", k["R"], np.cross(k["omega"], t_bg))
     sig = np.array([cfg.gps_h_acc_m, cfg.gps_h_acc_m, cfg.gps_v_acc_m])
     p_meas = p_ant + rng.normal(0.0, 1.0, p_ant.shape) * sig
+    if cfg.gps_jump is not None:
+        t0, t1, *offset = cfg.gps_jump
+        p_meas[(t >= t0) & (t < t1)] += offset  # with unchanged reported accuracy
     v_meas = v_ant + rng.normal(0.0, cfg.gps_speed_acc_m_s, v_ant.shape)
     lat, lon, h = pymap3d.ned2geodetic(p_meas[:, 0], p_meas[:, 1], p_meas[:, 2], *cfg.origin)
     return [

@@ -14,7 +14,7 @@ import numpy as np
 import pymap3d
 
 from estimator.config import GpsConfig
-from estimator.state import IDX, NavState
+from estimator.state import IDX, GpsRecovery, NavState
 from estimator.state_helper import MeasurementModel, StateHelper
 from measurements import GpsFix, UpdateRecord
 from measurements.so3 import skew
@@ -72,17 +72,23 @@ def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float)
 def update_gps(
     helper: StateHelper, x: NavState, P: np.ndarray, obs: GpsObservation, cfg: GpsConfig, gate: float
 ) -> tuple[NavState, np.ndarray, UpdateRecord]:
-    """Gated GPS update; after ``recovery_rejections`` consecutive chi2 rejections of trusted fixes, reset."""
+    """Gated GPS update, with the recovery reset of ``GpsConfig`` (beyond the paper).
+
+    A drifted state after a long outage makes the returning fixes fail the 0.95 gate for ever. A streak of
+    ``recovery_rejections`` trusted fixes that began ``recovery_min_outage_s`` or more after the last accepted
+    one ends in a reset to GPS; a multipath jump, which starts right after accepted fixes, is only rejected.
+    """
     t_bg = np.asarray(cfg.t_bg_m, float)
-    m = gps_model(x, obs, t_bg, gate)
-    x_new, P_new, rec = helper.update(x, P, m)
+    x_new, P_new, rec = helper.update(x, P, gps_model(x, obs, t_bg, gate))
     if rec.accepted:
-        return x_new._replace(gps_rejections=0), P_new, rec
+        return x_new._replace(gps=GpsRecovery(0, obs.t_s, False)), P_new, rec
     if rec.reason != "chi2" or not obs.trusted or cfg.recovery_rejections == 0:
         return x, P, rec
-    if x.gps_rejections + 1 < cfg.recovery_rejections:
-        return x._replace(gps_rejections=x.gps_rejections + 1), P, rec
-    x_reset, P_reset = reset_to_gps(helper, x, P, obs, t_bg)
+    g = x.gps
+    armed = g.armed if g.rejections else obs.t_s - g.last_accept_t_s >= cfg.recovery_min_outage_s
+    if not armed or g.rejections + 1 < cfg.recovery_rejections:
+        return x._replace(gps=GpsRecovery(g.rejections + 1, g.last_accept_t_s, armed)), P, rec
+    x_reset, P_reset = reset_to_gps(helper, x._replace(gps=GpsRecovery(0, obs.t_s, False)), P, obs, t_bg)
     return x_reset, P_reset, dataclasses.replace(rec, accepted=True, reason="reset")
 
 
@@ -104,5 +110,5 @@ def reset_to_gps(
     U[IDX.p, 0:2] = np.eye(3)[:, _NE]
     U[IDX.v, 2:4] = R.T[:, _NE]
     cov = np.diag([obs.sigma_p_m**2] * 2 + [obs.sigma_v_m_s**2] * 2)
-    x_reset, P_reset = helper.reset(x._replace(p_n=p_new, v_b=R.T @ v_n, gps_rejections=0), P, U, cov)
+    x_reset, P_reset = helper.reset(x._replace(p_n=p_new, v_b=R.T @ v_n), P, U, cov)
     return helper.clone(x_reset, P_reset)

@@ -1,5 +1,6 @@
 """GPS back after a 120 s outage with a noisy, drifting IMU (beyond the paper): the recovery reset brings
-the error under 3 m within 10 s; a naive filter (no reset) keeps rejecting GPS."""
+the error under 3 m within 10 s; a naive filter (no reset) keeps rejecting GPS. A multipath jump with good
+reported accuracy is rejected by the chi-square gate and does not trigger the reset."""
 
 from __future__ import annotations
 
@@ -43,3 +44,15 @@ def test_gps_recovery_after_120_s_outage() -> None:
     t, err, counters = _horizontal_error(recovery_rejections=0)  # naive: the 0.95 gate alone
     assert err[(t >= T_BACK + 10.0)].min() > 3.0
     assert counters.get("gps_reset", 0) == 0 and counters["gps_chi2"] > 40
+
+
+def test_multipath_jump_is_rejected_not_reset_to() -> None:
+    sc = SyntheticConfig(duration_s=40.0, seed=8, gps_jump=(15.0, 30.0, 8.0, -6.0, 4.0))
+    flight = generate(sc)
+    result = run_estimator(flight.records, matching_config(sc))
+    err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
+    horizontal = np.hypot(err[:, 0], err[:, 1])
+    assert result.counters.get("gps_reset", 0) == 0
+    jump = [u for u in result.updates if u.sensor == "gps" and 15.5 < u.t_s < 30.0]
+    assert np.mean([not u.accepted for u in jump]) > 0.9
+    assert horizontal.max() < 2.0
