@@ -1,5 +1,12 @@
-"""Long-range stereo visual odometry (paper Sec. 3): ``LongRangeStereoVO(VoConfig())`` implements
-``estimator.odometry.FrameOdometry``; ``run_vo_only`` chains its output into a trajectory."""
+"""Long-range stereo visual odometry of Song, Nuske, Scherer (Sensors 2017), Sec. 3.
+
+    vo = LongRangeStereoVO(VoConfig())                 # VoConfig(long_range=False): static baseline only
+    rel = vo.process(frame, prior)                     # StereoFrame, RelativePose | None -> RelativePose | None
+    traj = run_vo_only(frames, LongRangeStereoVO(), T_wc0, priors)   # the vo_only variant (priors: gyro_prior)
+
+``LongRangeStereoVO`` implements ``estimator.odometry.FrameOdometry``. ``python -m estimator.vo.bench [DIR]``
+times it (frames/s, per-stage breakdown); ``--drift`` measures VO-only drift on synthetic sequences.
+"""
 
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO

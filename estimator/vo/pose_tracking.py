@@ -73,6 +73,8 @@ def whitening(
     n = P_c.shape[0]
     S = np.broadcast_to(sigma_px**2 * np.eye(3), (n, 3, 3)).copy()
     if cov_P_m is not None:
+        P_c = P_c.copy()
+        P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
         J = residual_jacobian_point(cam, P_c, R_cm)
         S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
     S[~has_right, 2, :2] = 0.0
