@@ -52,7 +52,8 @@ class VoConfig:
     window_keyframes: int = field(default=6, metadata=_r(2, 50))
     max_landmarks: int = field(default=1500, metadata=_r(50, None))
     # inverse-depth filter (Sec. 3.3) and multi-view triangulation (Sec. 3.2)
-    sigma_d_px: float = field(default=1.0, metadata=_r(1e-3, None))  # paper: sigma_d^2 = 1
+    sigma_d_px: float = field(default=1.0, metadata=_r(1e-3, None))  # filter (Eq. 4-6), paper: sigma_d^2 = 1
+    stereo_sigma_d_px: float = field(default=0.25, metadata=_r(1e-3, None))  # Eq. 1 for static-stereo points
     sigma_u1_px: float = field(default=2.0, metadata=_r(1e-3, None))  # paper: sigma_u1^2 = 4
     converged_rel_sigma: float = field(default=0.1, metadata=_r(1e-4, 1.0))  # sigma_rho / rho to join the map
     min_rho_per_m: float = field(default=1e-4, metadata=_r(0.0, None))

@@ -114,8 +114,9 @@ class LongRangeStereoVO:
         if len(idx) < c.min_inliers:
             return None
         with self._timer("optimisation"):
-            cov_P = m.cov_m[idx] if c.long_range else None
-            res = track_pose(cam, m.P_m[idx], obs, has_right, R0, t0, self._params, cov_P, pose_prior)
+            res = track_pose(
+                cam, m.P_m[idx], obs, has_right, R0, t0, self._params, m.cov_m[idx], pose_prior, c.long_range
+            )
         n_inliers = int(res.inliers.sum())
         if n_inliers < c.min_inliers or not np.all(np.isfinite(res.cov)):
             return None
@@ -299,8 +300,10 @@ class LongRangeStereoVO:
         m.anchor_obs[s] = np.column_stack([uv[rows], uv[rows, 0] - d[rows]])
         m.P0[s] = cam.back_project(uv[rows])
         rho, var = inverse_depth.stereo_prior(d[rows], self._id_params(cam), c.min_rho_per_m)
+        is_direct = direct[rows]
+        var[is_direct] *= (c.stereo_sigma_d_px / c.sigma_d_px) ** 2  # Eq. 1 with the matcher's disparity sigma
         self._set_ray_points(cam, s, rho, var)
-        m.is_map[s] = direct[rows]
+        m.is_map[s] = is_direct
         return s
 
     def _triangulate_candidates(

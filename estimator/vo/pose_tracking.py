@@ -94,15 +94,19 @@ def track_pose(
     params: TrackingParams,
     cov_P_m: np.ndarray | None = None,
     prior: PosePrior | None = None,
+    weight_by_point_cov: bool = True,
 ) -> TrackingResult:
     """Minimise Eq. 8 over the camera-from-map pose, starting from (R0, t0).
 
     ``P_m`` (N, 3) map points, ``obs`` (N, 3) measured (u_l, v_l, u_r), ``has_right`` (N,) whether u_r is
-    valid, ``cov_P_m`` optional (N, 3, 3) point covariances in the map frame.
+    valid, ``cov_P_m`` optional (N, 3, 3) point covariances in the map frame. With ``weight_by_point_cov``
+    False the points are treated as exact in the optimisation (the static-baseline variant), and their
+    covariance enters only the reported pose covariance, as the sandwich H^-1 (J^T S J) H^-1 of that
+    unweighted estimator under the true residual covariance S.
     """
     w = params.reprojection_weight if prior is not None else 1.0
     dof = np.where(has_right, 3, 2)
-    L_inv = whitening(cam, P_m @ R0.T + t0, R0, has_right, params.sigma_px, cov_P_m)
+    L_inv = whitening(cam, P_m @ R0.T + t0, R0, has_right, params.sigma_px, cov_P_m if weight_by_point_cov else None)
     k = params.huber_k
 
     def evaluate(R: np.ndarray, t: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -158,7 +162,14 @@ def track_pose(
     factor = float(nis[inliers].sum()) / max(n_rows - 6, 1)
     factor = max(factor, params.min_variance_factor)
     try:
-        cov = np.linalg.inv(H_vis + 1e-12 * np.eye(6)) * factor
+        H_inv = np.linalg.inv(H_vis + 1e-12 * np.eye(6))
     except np.linalg.LinAlgError:
-        cov = np.full((6, 6), np.inf)
-    return TrackingResult(R, t, cov, inliers, nis, factor, it)
+        return TrackingResult(R, t, np.full((6, 6), np.inf), inliers, nis, factor, it)
+    if cov_P_m is None or weight_by_point_cov:
+        return TrackingResult(R, t, H_inv * factor, inliers, nis, factor, it)
+    P_c = P_m[inliers] @ R.T + t
+    P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
+    JP = L_inv[inliers] @ residual_jacobian_point(cam, P_c, R)
+    S = factor * np.eye(3) + JP @ cov_P_m[inliers] @ np.transpose(JP, (0, 2, 1))
+    M = np.einsum("nki,nkl,nlj->ij", J_in, S, J_in)
+    return TrackingResult(R, t, H_inv @ M @ H_inv, inliers, nis, factor, it)
