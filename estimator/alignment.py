@@ -25,8 +25,11 @@ def initial_state(
     t_bg_m: np.ndarray,
     h_acc_m: float,
     cfg: InitConfig,
+    baro_bias_sigma_m: float = 0.0,
 ) -> tuple[NavState, np.ndarray]:
-    """NavState at rest at ``t_s`` and its covariance P(0) (Eq. 30: the clone is the current pose)."""
+    """NavState at rest at ``t_s`` and its covariance P(0) (Eq. 30: the clone is the current pose).
+
+    ``baro_bias_sigma_m`` > 0 switches the optional barometer-bias slot on (zero: inert)."""
     roll, pitch = roll_pitch_from_specific_force(accel_mean_b)
     yaw = math.radians(cfg.heading_deg + cfg.heading_error_deg)
     R = so3.R_from_euler_zyx(roll, pitch, yaw)
@@ -42,6 +45,7 @@ def initial_state(
     P[IDX.v, IDX.v] = cfg.sigma_v_m_s**2 * np.eye(3)
     P[IDX.bg, IDX.bg] = cfg.sigma_bg_rad_s**2 * np.eye(3)
     P[IDX.ba, IDX.ba] = cfg.sigma_ba_m_s2**2 * np.eye(3)
+    P[IDX.b_baro, IDX.b_baro] = baro_bias_sigma_m**2
     P[IDX.clone, :] = P[IDX.pose, :]
     P[:, IDX.clone] = P[:, IDX.pose]
     return x, P

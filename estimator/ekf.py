@@ -67,7 +67,10 @@ class Ekf:
 
     def __init__(self, config: EkfConfig) -> None:
         self.config = config
-        self.helper = StateHelper(config.imu, config.min_eigenvalue)
+        b = config.baro
+        rw = b.bias_random_walk_m_sqrt_s if b.bias_state else 0.0
+        self.helper = StateHelper(config.imu, config.min_eigenvalue, rw)
+        self._baro_bias_sigma_m = b.bias_sigma_m if b.bias_state else 0.0
         self.counters: dict[str, int] = {}
         self.updates: list[UpdateRecord] = []  # final records (committed when their step leaves the buffer)
         self.nav_origin: tuple[float, float, float] | None = None
@@ -286,7 +289,7 @@ class Ekf:
         gyro = np.mean([a[1] for a in window], axis=0)
         accel = np.mean([a[2] for a in window], axis=0)
         self._x, self._P = alignment.initial_state(
-            t_last, gyro, accel, self._t_bg, self._init_fix.h_acc_m, self.config.init
+            t_last, gyro, accel, self._t_bg, self._init_fix.h_acc_m, self.config.init, self._baro_bias_sigma_m
         )
         self._align = []
         if self._baro_align:

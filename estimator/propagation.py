@@ -51,6 +51,7 @@ def integrate(
         w,
         x.T_vo,
         x.gps,
+        x.b_baro_m,
     )
     return x_new, E
 
@@ -63,25 +64,29 @@ class ErrorJacobians:
     The skew-symmetric blocks are written as 18 (J) and 6 (L) scattered entries in one assignment each.
     """
 
-    def __init__(self, sigma_g: float, sigma_a: float, sigma_bg: float, sigma_ba: float) -> None:
+    def __init__(
+        self, sigma_g: float, sigma_a: float, sigma_bg: float, sigma_ba: float, sigma_baro_rw: float = 0.0
+    ) -> None:
         self.J = np.eye(IDX.dim)
-        self.L = np.zeros((IDX.dim, 12))
+        self.L = np.zeros((IDX.dim, 13))  # W of Eq. 23, plus the optional baro-bias random walk
         self._sigma_g = sigma_g
         self._dt = -1.0
         self._rdt = 0.0
         d = np.arange(3)
         self._J_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d])
         self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
-        self._L_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d])
-        self._L_cols = np.arange(12)
-        self._L_sig = np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3)
+        self._L_rows = np.concatenate(
+            [IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d, [IDX.b_baro.start]]
+        )
+        self._L_cols = np.arange(13)
+        self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
         # off-diagonal entries (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v]
         off_r, off_c = np.array([0, 0, 1, 1, 2, 2]), np.array([1, 2, 0, 2, 0, 1])
         v0 = IDX.v.start
         rows = np.concatenate([v0 + off_r] * 3)
         cols = np.concatenate([IDX.bg.start + off_c, IDX.theta.start + off_c, IDX.v.start + off_c])
         self._skew_J = rows * IDX.dim + cols  # flat indices (ndarray.put is the cheapest scatter)
-        self._skew_L = (v0 + off_r) * 12 + off_c
+        self._skew_L = (v0 + off_r) * 13 + off_c
 
     def fill(
         self, R_nb: np.ndarray, v_b: np.ndarray, w_b: np.ndarray, E: np.ndarray, dt: float, g_n: np.ndarray

@@ -1,9 +1,10 @@
 """The EKF state: nominal values (``NavState``) and the named error-state layout of Eq. 19, 20 and 26.
 
-Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``. Position ``p`` is the body (IMU)
-origin in nav (NED), ``dtheta`` the body-frame rotation error with R = R_hat exp([dtheta]x) (Eq. 20),
-``v_b`` the body-frame velocity (Eq. 19), ``dbg``/``dba`` the bias errors, ``p_l``/``dtheta_l`` the
-cloned delayed pose. Slice through ``IDX`` only, never with raw indices.
+Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``, plus one optional barometer
+bias slot ``b_baro`` (not in the paper; inert, with zero covariance, unless ``baro.bias_state`` is on).
+Position ``p`` is the body (IMU) origin in nav (NED), ``dtheta`` the body-frame rotation error with
+R = R_hat exp([dtheta]x) (Eq. 20), ``v_b`` the body-frame velocity (Eq. 19), ``dbg``/``dba`` the bias errors,
+``p_l``/``dtheta_l`` the cloned delayed pose. Slice through ``IDX`` only, never with raw indices.
 """
 
 from __future__ import annotations
@@ -27,10 +28,11 @@ class _Index:
     ba = slice(12, 15)
     p_l = slice(15, 18)
     theta_l = slice(18, 21)
+    b_baro = slice(21, 22)  # optional barometer height bias (beyond the paper)
     core = slice(0, 15)  # S of Eq. 19
     clone = slice(15, 21)  # (p_l, dtheta_l)
     pose = np.r_[0:6]  # (p, dtheta): the block that is cloned
-    dim = 21
+    dim = 22
     core_dim = 15
 
 
@@ -60,6 +62,7 @@ class NavState(NamedTuple):
     omega_b: np.ndarray  # (3,) bias-corrected angular rate of the last IMU sample, rad/s
     T_vo: tuple[np.ndarray, np.ndarray] | None = None  # (p_n, R_nb) of the pseudo-absolute VO chain
     gps: GpsRecovery = GpsRecovery()  # GPS recovery policy book-keeping
+    b_baro_m: float = 0.0  # barometer height bias estimate (optional state)
 
     @property
     def v_n(self) -> np.ndarray:
@@ -82,6 +85,7 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
         x.omega_b - dx[IDX.bg],  # the last rate, re-corrected with the new gyro bias
         x.T_vo,
         x.gps,
+        x.b_baro_m + float(dx[IDX.b_baro.start]),
     )
 
 
@@ -95,4 +99,5 @@ def local(x: NavState, y: NavState) -> np.ndarray:
     dx[IDX.ba] = y.b_a - x.b_a
     dx[IDX.p_l] = y.p_l - x.p_l
     dx[IDX.theta_l] = so3.log(x.R_l.T @ y.R_l)
+    dx[IDX.b_baro] = y.b_baro_m - x.b_baro_m
     return dx

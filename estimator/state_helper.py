@@ -16,7 +16,7 @@ from estimator.propagation import ErrorJacobians, integrate
 from estimator.state import IDX, NavState, retract
 from measurements import UpdateRecord
 
-_I21 = np.eye(IDX.dim)
+_I = np.eye(IDX.dim)
 
 
 class MeasurementModel(NamedTuple):
@@ -38,13 +38,14 @@ def rejected(sensor: str, t_s: float, reason: str, k: int = 0, gate: float = flo
 class StateHelper:
     """Propagates, updates, clones and resets (x, P); counts covariance repairs in ``repairs``."""
 
-    def __init__(self, imu: ImuNoiseConfig, min_eigenvalue: float) -> None:
+    def __init__(self, imu: ImuNoiseConfig, min_eigenvalue: float, baro_bias_random_walk: float = 0.0) -> None:
         self.g_n = np.array([0.0, 0.0, imu.gravity_m_s2])
         self._jac = ErrorJacobians(
             imu.gyroscope_noise_density,
             imu.accelerometer_noise_density,
             imu.gyroscope_random_walk,
             imu.accelerometer_random_walk,
+            baro_bias_random_walk,
         )
         self._min_eig = min_eigenvalue
         self.repairs = 0
@@ -85,7 +86,7 @@ class StateHelper:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "chi2", r, S, nis, m.gate)
         K = PHt @ S_inv
         x_new = retract(x, K @ r)
-        IKH = _I21 - K @ H
+        IKH = _I - K @ H
         P_new = IKH @ P @ IKH.T + K @ R @ K.T
         return x_new, self.ensure_spd(P_new), UpdateRecord(m.sensor, m.t_s, True, "ok", r, S, nis, m.gate)
 
@@ -102,7 +103,7 @@ class StateHelper:
         P' = A P A^T + U cov U^T with A = I - U U^T: the reset directions lose all correlation and carry
         ``cov``; everything orthogonal to them is untouched.
         """
-        A = _I21 - U @ U.T
+        A = _I - U @ U.T
         return x_new, self.ensure_spd(A @ P @ A.T + U @ cov @ U.T)
 
     def ensure_spd(self, P: np.ndarray) -> np.ndarray:
@@ -114,7 +115,7 @@ class StateHelper:
         P = 0.5 * (P + P.T)
         eps = 1e-9 * float(P.diagonal().max())
         try:
-            np.linalg.cholesky(P + eps * _I21)
+            np.linalg.cholesky(P + eps * _I)
             return P
         except np.linalg.LinAlgError:
             self.repairs += 1

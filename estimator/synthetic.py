@@ -57,6 +57,7 @@ class SyntheticConfig:
     origin: tuple[float, float, float] = (40.43, -76.57, 150.0)  # lat, lon, ellipsoidal height
     baro_rate_hz: float = 20.0
     baro_sigma_m: float = 0.3
+    baro_drift_m_sqrt_s: float = 0.0  # random-walk height drift of the barometer
     vo_rate_hz: float = 10.0
     vo_latency_s: float = 0.05
     vo_sigma_t_m: float = 0.02
@@ -228,7 +229,8 @@ def _gps(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, in
 def _baro(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, int, Measurement]]:
     t = _sample_times(cfg.baro_rate_hz, cfg)
     k = kinematics(t, cfg)
-    h = cfg.origin[2] - k["p"][:, 2] + rng.normal(0.0, cfg.baro_sigma_m, t.size)
+    drift = np.cumsum(rng.normal(0.0, cfg.baro_drift_m_sqrt_s / np.sqrt(cfg.baro_rate_hz), t.size))
+    h = cfg.origin[2] - k["p"][:, 2] + rng.normal(0.0, cfg.baro_sigma_m, t.size) + drift
     p_pa = atmosphere.pressure_pa_from_height_m(h)
     temp = atmosphere.temperature_k_from_height_m(h)
     return [(t[i], 2, BaroSample(float(t[i]), float(t[i]), float(p_pa[i]), float(temp[i]))) for i in range(t.size)]

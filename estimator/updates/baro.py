@@ -1,4 +1,5 @@
-"""Barometer update (Eq. 41-42): the height from ISA pressure, relative to the first reading, measures -p_d.
+"""Barometer update (Eq. 41-42): the height from ISA pressure, relative to the first reading, measures -p_d
+(plus the optional height-bias state b_baro, beyond the paper: z = -p_d + b_baro).
 
 The first reading after initialisation fixes the reference: ``height_ref_m`` is its ISA height and
 ``z_ref_m`` the filter's -p_d at that time (so z = h - height_ref + z_ref; the lever arm makes z_ref a few
@@ -29,11 +30,13 @@ def baro_height_m(pressure_pa: float) -> float:
 
 
 def baro_model(x: NavState, height_m: float, ref: BaroReference, sigma_m: float, t_s: float, gate: float):
-    """Residual z - (-p_d) and H = (0 0 -1 0...) of Eq. 42."""
+    """Residual z - (-p_d + b_baro) and H = (0 0 -1 0 ... 0 1) of Eq. 42 (the last entry: the bias slot)."""
     z = height_m - ref.height_ref_m + ref.z_ref_m
     H = np.zeros((1, IDX.dim))
     H[0, IDX.p.start + _D] = -1.0
-    return MeasurementModel("baro", t_s, np.array([z + x.p_n[_D]]), H, np.array([[sigma_m * sigma_m]]), gate)
+    H[0, IDX.b_baro.start] = 1.0
+    r = np.array([z + x.p_n[_D] - x.b_baro_m])
+    return MeasurementModel("baro", t_s, r, H, np.array([[sigma_m * sigma_m]]), gate)
 
 
 def update_baro(

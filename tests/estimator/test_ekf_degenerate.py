@@ -9,6 +9,7 @@ import numpy as np
 
 from estimator.bench import matching_config
 from estimator.pipeline import run_estimator
+from estimator.state import IDX
 from estimator.state_helper import StateHelper
 from estimator.synthetic import SyntheticConfig, generate, position_error_n
 from measurements import BaroSample, GpsFix, ImuSample, RelativePose
@@ -101,7 +102,7 @@ def test_degenerate_inputs_are_rejected_counted_and_survived() -> None:
     err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
     assert result.track.t_s[-1] == flight.t_s[-1]
     assert np.abs(err[-200:]).max() < 1.0
-    assert np.all(np.isfinite(result.track.p_nb_m)) and np.all(result.P_diag > 0)
+    assert np.all(np.isfinite(result.track.p_nb_m)) and np.all(result.P_diag[:, : IDX.theta_l.stop] > 0)
     for P in result.track.P_p_m2[::100]:
         np.testing.assert_allclose(P, P.T, atol=1e-12)
         assert np.linalg.eigvalsh(P).min() > 0
@@ -109,11 +110,11 @@ def test_degenerate_inputs_are_rejected_counted_and_survived() -> None:
 
 def test_covariance_repair_is_counted() -> None:
     helper = StateHelper(matching_config(SC).imu, 1e-12)
-    P = np.eye(21)
+    P = np.eye(IDX.dim)
     P[0, 1] = P[1, 0] = 2.0  # indefinite
     P_fixed = helper.ensure_spd(P)
     assert helper.repairs == 1
     assert np.linalg.eigvalsh(P_fixed).min() > 0
     np.testing.assert_allclose(P_fixed, P_fixed.T)
-    helper.ensure_spd(np.eye(21))
+    helper.ensure_spd(np.eye(IDX.dim))
     assert helper.repairs == 1

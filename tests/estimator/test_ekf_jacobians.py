@@ -77,7 +77,7 @@ def test_state_transition_jacobian_is_exact_to_second_order() -> None:
         jac = ErrorJacobians(1e-3, 1e-2, 1e-4, 1e-3)
         jac.fill(x.R_nb, x.v_b, x1.omega_b, E, dt, G_N)
         J_num = _numerical_jacobian(
-            lambda d, x1=x1, dt=dt: local(x1, integrate(retract(x, d), gyro, accel, dt, G_N)[0]), 21
+            lambda d, x1=x1, dt=dt: local(x1, integrate(retract(x, d), gyro, accel, dt, G_N)[0]), IDX.dim
         )
         errs.append(np.abs(J_num - jac.J).max() / dt)
     assert errs[1] < 0.6 * errs[0]
@@ -93,7 +93,9 @@ def test_noise_jacobian_eq24() -> None:
     x1, E = integrate(x, gyro, accel, dt, G_N)
     jac = ErrorJacobians(sg, sa, sig.gyroscope_random_walk, sig.accelerometer_random_walk)
     jac.fill(x.R_nb, x.v_b, x1.omega_b, E, dt, G_N)
-    J_W = jac.L * math.sqrt(dt) / np.repeat([sg, sa, sig.gyroscope_random_walk, sig.accelerometer_random_walk], 3)
+    J_W = (
+        jac.L[:, :12] * math.sqrt(dt) / np.repeat([sg, sa, sig.gyroscope_random_walk, sig.accelerometer_random_walk], 3)
+    )
     num_g = _numerical_jacobian(lambda n: local(x1, integrate(x, gyro - n, accel, dt, G_N)[0]), 3)
     num_a = _numerical_jacobian(lambda n: local(x1, integrate(x, gyro, accel - n, dt, G_N)[0]), 3)
     np.testing.assert_allclose(J_W[:, 0:3] / dt, num_g / dt, atol=2e-2)
@@ -146,7 +148,8 @@ def test_baro_jacobian_eq42() -> None:
     num = -_numerical_jacobian(lambda d: baro_model(retract(x, d), 160.0, ref, 0.5, 0.0, 1e9).residual, IDX.dim)
     np.testing.assert_allclose(m.H, num, atol=1e-8)
     expected = np.zeros((1, IDX.dim))
-    expected[0, IDX.p.start + 2] = -1.0
+    expected[0, IDX.p.start + 2] = -1.0  # Eq. 42
+    expected[0, IDX.b_baro.start] = 1.0  # the optional bias slot (beyond the paper)
     np.testing.assert_array_equal(m.H, expected)
 
 
