@@ -76,9 +76,10 @@ class BaroConfig:
     enabled: bool = True
     sigma_m: float = field(default=0.5, metadata={"range": _POS})
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
-    # Optional height-bias state (beyond the paper, off by default): a random walk from N(0, bias_sigma_m^2).
+    # Optional height-bias state (beyond the paper, off by default): a random walk from N(0, bias_sigma_m^2);
+    # small at start, since the reference is taken at rest from the same barometer.
     bias_state: bool = False
-    bias_sigma_m: float = field(default=1.0, metadata={"range": _POS})
+    bias_sigma_m: float = field(default=0.1, metadata={"range": _POS})
     bias_random_walk_m_sqrt_s: float = field(default=0.08, metadata={"range": (0.0, None)})  # m/sqrt(s)
 
 
