@@ -161,15 +161,23 @@ def track_pose(
     n_rows = int(dof[inliers].sum())
     factor = float(nis[inliers].sum()) / max(n_rows - 6, 1)
     factor = max(factor, params.min_variance_factor)
-    try:
-        H_inv = np.linalg.inv(H_vis + 1e-12 * np.eye(6))
-    except np.linalg.LinAlgError:
-        return TrackingResult(R, t, np.full((6, 6), np.inf), inliers, nis, factor, it)
     if cov_P_m is None or weight_by_point_cov:
-        return TrackingResult(R, t, H_inv * factor, inliers, nis, factor, it)
-    P_c = P_m[inliers] @ R.T + t
+        return TrackingResult(R, t, _inv6(H_vis) * factor, inliers, nis, factor, it)
+    # Sandwich of the Huber-IRLS estimate: (sum w J^T J)^-1 (sum w^2 J^T S J) (sum w J^T J)^-1, with S the
+    # pixel noise at the configured sigma (the a-posteriori factor would count the point errors twice)
+    # plus the point covariance mapped into the whitened residuals.
+    P_c = P_m @ R.T + t
     P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
-    JP = L_inv[inliers] @ residual_jacobian_point(cam, P_c, R)
-    S = factor * np.eye(3) + JP @ cov_P_m[inliers] @ np.transpose(JP, (0, 2, 1))
-    M = np.einsum("nki,nkl,nlj->ij", J_in, S, J_in)
+    JP = L_inv @ residual_jacobian_point(cam, P_c, R)
+    S = max(1.0, params.min_variance_factor) * np.eye(3) + JP @ cov_P_m @ np.transpose(JP, (0, 2, 1))
+    H_inv = _inv6(np.einsum("n,nki,nkj->ij", weight, J, J))
+    M = np.einsum("n,nki,nkl,nlj->ij", weight**2, J, S, J)
     return TrackingResult(R, t, H_inv @ M @ H_inv, inliers, nis, factor, it)
+
+
+def _inv6(H: np.ndarray) -> np.ndarray:
+    """Inverse of a 6x6 information matrix; all-inf when singular (the caller reports tracking loss)."""
+    try:
+        return np.linalg.inv(H + 1e-12 * np.eye(6))
+    except np.linalg.LinAlgError:
+        return np.full((6, 6), np.inf)

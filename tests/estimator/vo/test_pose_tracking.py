@@ -65,3 +65,29 @@ def test_missing_right_rows_are_ignored() -> None:
     obs[~has_right, 2] = 1e4  # garbage where no right match exists
     res = track_pose(CAM, P_m, obs, has_right, R, t + 0.1, PARAMS)
     assert np.linalg.norm(res.t_cm - t) < 1e-6
+
+
+def test_point_uncertainty_enters_covariance_both_ways() -> None:
+    """Map points with depth errors (Eq. 1): weighting by their covariance, or the sandwich covariance of the
+    unweighted estimator, both give NEES near chi-square(6); ignoring the point covariance is far overconfident."""
+    rng = np.random.default_rng(4)
+    R, t, P_m, _ = _scene(rng, n=80, z_max=60.0)
+    P_c = P_m @ R.T + t
+    ray = P_c - np.array([4.0, 0.0, -8.0])  # triangulated from an earlier keyframe behind and to the side
+    sigma_z = ray[:, 2] ** 2 * 0.25 / (CAM.fx_px * CAM.baseline_m)
+    f = ray / ray[:, 2:]
+    cov_c = np.einsum("ni,nj->nij", f, f) * sigma_z[:, None, None] ** 2
+    cov_m = R.T @ cov_c @ R
+    nees = {"weighted": [], "sandwich": [], "ignored": []}
+    for _ in range(40):
+        P_noisy = P_m + np.einsum(
+            "nij,nj->ni", np.linalg.cholesky(cov_m + 1e-12 * np.eye(3)), rng.normal(size=P_m.shape)
+        )
+        obs = CAM.project(P_c) + rng.normal(0, PARAMS.sigma_px, P_c.shape)
+        for name, cov, weighted in (("weighted", cov_m, True), ("sandwich", cov_m, False), ("ignored", None, True)):
+            res = track_pose(CAM, P_noisy, obs, np.ones(len(obs), bool), R, t, PARAMS, cov, None, weighted)
+            e = np.concatenate([so3.log(res.R_cm @ R.T), res.t_cm - res.R_cm @ R.T @ t])
+            nees[name].append(e @ np.linalg.solve(res.cov, e))
+    assert 3.5 < np.mean(nees["weighted"]) < 12.0  # linearised point covariance: slightly optimistic
+    assert 3.0 < np.mean(nees["sandwich"]) < 12.0
+    assert np.mean(nees["ignored"]) > 2 * np.mean(nees["sandwich"])
