@@ -1,0 +1,17 @@
+"""The stochastic-cloning EKF of Song, Nuske, Scherer (Sensors 2017, Sec. 4) on measurement records.
+
+Entry point: ``estimator.pipeline.run_estimator(records, config, odometry=None) -> EstimatorResult``.
+
+- ``config``: ``EkfConfig`` (load from YAML with ``estimator.config.load_ekf_config``).
+- ``state``: the nominal ``NavState`` and the named error-state slices ``IDX`` (Eq. 19, 20, 26).
+- ``propagation``: IMU integration (Eq. 18, 21) and the Jacobians J_S, J_W (Eq. 22-25).
+- ``state_helper``: the only owner of P: propagate (Eq. 27-29), gated Joseph update (Eq. 37-38), clone, reset.
+- ``updates``: one module per sensor (``gps`` Eq. 39-40, ``baro`` Eq. 41-42, ``vo_relative`` Eq. 31-36,
+  ``vo_pseudo_absolute``), each building H, residual and R.
+- ``alignment``: roll/pitch at rest (Sec. 5.2), heading from the config, P(0) of Eq. 30.
+- ``ekf``: the filter with its ring buffer for delayed measurements (Sec. 4.4, Fig. 8).
+- ``odometry``: the ``FrameOdometry`` protocol the VO (``estimator.vo``) implements.
+- ``synthetic`` / ``bench``: a synthetic measurement stream and ``python -m estimator.bench``.
+
+The estimator never imports the simulator, MuJoCo, rerun, evaluation or scenarios.
+"""
