@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -51,7 +52,10 @@ class _TrackLog:
         self.Pd: list[np.ndarray] = []
 
     def add(self, ekf: Ekf) -> None:
+        """Log the newest state if it is newer than the last one logged (a rejected sample adds nothing)."""
         x, P = ekf.state, ekf.covariance
+        if self.t and x.t_s <= self.t[-1]:
+            return
         self.t.append(x.t_s)
         self.p.append(x.p_n)
         self.R.append(x.R_nb)
@@ -116,6 +120,9 @@ def run_estimator(
         elif isinstance(rec, StereoFrame):
             if odometry is None:
                 ekf.count("frame_ignored_no_odometry")
+                continue
+            if not math.isfinite(rec.t_s) or (prev_frame_t is not None and rec.t_s <= prev_frame_t):
+                ekf.count("frame_nan" if not math.isfinite(rec.t_s) else "frame_out_of_order")
                 continue
             prior = ekf.predict_relative_pose(prev_frame_t, rec.t_s) if prev_frame_t is not None else None
             t_vo = clock()

@@ -101,6 +101,7 @@ def test_degenerate_inputs_are_rejected_counted_and_survived() -> None:
     # estimation went on: same accuracy as the clean run
     err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
     assert result.track.t_s[-1] == flight.t_s[-1]
+    assert np.all(np.diff(result.track.t_s) > 0)  # rejected samples add no output rows
     assert np.abs(err[-200:]).max() < 1.0
     assert np.all(np.isfinite(result.track.p_nb_m)) and np.all(result.P_diag[:, : IDX.theta_l.stop] > 0)
     for P in result.track.P_p_m2[::100]:

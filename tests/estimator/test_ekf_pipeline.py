@@ -51,6 +51,8 @@ def test_stereo_frames_go_through_odometry_with_prior_and_clone_rule() -> None:
     img = np.zeros((2, 4), np.uint8)
     frames = [StereoFrame(float(t), img, img, calib) for t in np.arange(1, 100) / 10.0]
     records = sorted([*flight.records, *frames], key=_key)
+    i = next(k for k, r in enumerate(records) if isinstance(r, StereoFrame) and r.t_s > 5.0)
+    records.insert(i + 1, records[i])  # a repeated frame is refused before it reaches the odometry
     odo = TruthOdometry(sc)
     result = run_estimator(records, matching_config(sc), odometry=odo)
     priors = [(t, p) for t, p in odo.calls if p is not None]
@@ -67,6 +69,7 @@ def test_stereo_frames_go_through_odometry_with_prior_and_clone_rule() -> None:
     assert sum(u.accepted for u in vo) > 60
     assert not any(u.reason == "clone_mismatch" for u in vo[2:])
     assert result.timing["vo_ms_per_frame_median"] > 0
+    assert result.counters["frame_out_of_order"] == 1
     err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
     assert np.abs(err[-100:]).max() < 1.0
 
