@@ -31,6 +31,9 @@ class ImuNoiseConfig:
     accelerometer_noise_density: float = field(default=2.0e-3, metadata={"range": _POS})  # m/s^2/sqrt(Hz)
     accelerometer_random_walk: float = field(default=3.0e-4, metadata={"range": _POS})  # m/s^3/sqrt(Hz)
     max_dt_s: float = field(default=0.05, metadata={"range": (1e-4, None)})  # longer: an IMU gap, bridged
+    # A jump beyond max_gap_s is taken for a corrupt timestamp and the sample dropped, unless the next sample
+    # confirms it (a real dropout, then bridged).
+    max_gap_s: float = field(default=1.0, metadata={"range": (1e-3, None)})
     gravity_m_s2: float = field(default=9.80665, metadata={"range": (9.7, 9.9)})  # g_n = (0, 0, +g) in NED
 
 
@@ -106,6 +109,7 @@ class EkfConfig:
     vo: VoConfig = field(default_factory=VoConfig)
     buffer_s: float = field(default=2.0, metadata={"range": (2.0, 60.0)})  # ring buffer (Sec. 4.4, Fig. 8)
     min_eigenvalue: float = field(default=1e-12, metadata={"range": (0.0, None)})  # SPD repair floor
+    max_future_s: float = field(default=1.0, metadata={"range": (0.0, None)})  # measurement ahead of the IMU: refused
 
     def __post_init__(self) -> None:
         T = np.asarray(self.vo.T_bc)

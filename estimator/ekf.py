@@ -95,6 +95,7 @@ class Ekf:
         self._baro_ref: BaroReference | None = None
         self._baro_align: list[float] = []
         self._n_steps = 0
+        self._imu_jump_t: float | None = None
 
     # ---- public state -------------------------------------------------------------------------------
 
@@ -111,7 +112,7 @@ class Ekf:
 
     @property
     def covariance(self) -> np.ndarray:
-        """The newest 21x21 error-state covariance."""
+        """The newest error-state covariance (IDX.dim square: Eq. 26 plus the optional baro-bias slot)."""
         if self._P is None:
             raise RuntimeError("EKF not initialised yet")
         return self._P
@@ -141,6 +142,10 @@ class Ekf:
         # a NaN/inf anywhere makes the dot product non-finite (one cheap check on the hot path)
         if gyro.shape != (3,) or accel.shape != (3,) or not (math.isfinite(s.t_s) and np.isfinite(gyro @ accel)):
             self.count("imu_nan")
+            return
+        last = self._last_t.get("imu")
+        if last is not None and s.t_s - last > self.config.imu.max_gap_s and not self._jump_confirms(s.t_s):
+            self.count("imu_time_jump")
             return
         if not self._in_order("imu", s.t_s):
             return
@@ -295,7 +300,16 @@ class Ekf:
         if self._baro_align:
             self._baro_ref = BaroReference(float(np.mean(self._baro_align)), -float(self._x.p_n[2]))
 
+    def _jump_confirms(self, t_s: float) -> bool:
+        """True if the previous sample jumped too and this one follows it: a real IMU dropout."""
+        prev, self._imu_jump_t = self._imu_jump_t, t_s
+        return prev is not None and prev < t_s <= prev + self.config.imu.max_gap_s
+
     def _in_order(self, sensor: str, t_s: float) -> bool:
+        """Per-sensor time order; also refuses a measurement ahead of the IMU by more than ``max_future_s``."""
+        if self._x is not None and sensor != "imu" and t_s > self._x.t_s + self.config.max_future_s:
+            self._reject(sensor, t_s, "future")
+            return False
         last = self._last_t.get(sensor)
         if last is not None and t_s <= last:
             self._reject(sensor, t_s, "duplicate" if t_s == last else "out_of_order")

@@ -35,7 +35,7 @@ class EstimatorResult:
     counters: dict[str, int]  # rejections and update outcomes by "<sensor>_<reason>", IMU gaps, re-integration
     timing: dict[str, float]  # see run_estimator
     nav_origin: tuple[float, float, float] | None
-    P_diag: np.ndarray  # (N, 21) diagonal of the error-state covariance per track sample (order of IDX)
+    P_diag: np.ndarray  # (N, IDX.dim) diagonal of the error-state covariance per track sample (order of IDX)
 
 
 class _TrackLog:

@@ -25,7 +25,7 @@ class MeasurementModel(NamedTuple):
     sensor: str
     t_s: float
     residual: np.ndarray  # (k,)
-    H: np.ndarray  # (k, 21)
+    H: np.ndarray  # (k, IDX.dim)
     R: np.ndarray  # (k, k)
     gate: float
 
@@ -98,7 +98,7 @@ class StateHelper:
         return x._replace(p_l=x.p_n.copy(), R_l=x.R_nb.copy(), t_clone_s=x.t_s), P_new
 
     def reset(self, x_new: NavState, P: np.ndarray, U: np.ndarray, cov: np.ndarray) -> tuple[NavState, np.ndarray]:
-        """Reset the error-state directions ``U`` (21 x k, orthonormal columns) to fresh covariance ``cov``.
+        """Reset the error-state directions ``U`` (IDX.dim x k, orthonormal columns) to fresh covariance ``cov``.
 
         P' = A P A^T + U cov U^T with A = I - U U^T: the reset directions lose all correlation and carry
         ``cov``; everything orthogonal to them is untouched.

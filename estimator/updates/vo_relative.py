@@ -27,7 +27,7 @@ def predict_relative(x: NavState) -> tuple[np.ndarray, np.ndarray]:
 
 
 def vo_relative_jacobian(x: NavState, r_theta: np.ndarray) -> np.ndarray:
-    """H (6 x 21) of Eq. 32-34 (translation rows, rotation rows), exact at the rotation residual ``r_theta``."""
+    """H (6 x IDX.dim) of Eq. 32-34 (translation rows, rotation rows), exact at the rotation residual ``r_theta``."""
     dR, dp = predict_relative(x)
     H = np.zeros((6, IDX.dim))
     H[0:3, IDX.p] = x.R_l.T

@@ -36,6 +36,8 @@ def _corrupt(records: list) -> list:
                 out.append(r)  # duplicated timestamp
             if n_imu == 1000:
                 out.append(dataclasses.replace(r, t_s=r.t_s - 0.5))  # out of order
+            if n_imu == 1100:
+                out.append(dataclasses.replace(r, t_s=r.t_s + 1000.0))  # a corrupt timestamp far ahead
         elif isinstance(r, GpsFix):
             n_gps += 1
             if n_gps == 20:
@@ -48,6 +50,8 @@ def _corrupt(records: list) -> list:
                 out.append(dataclasses.replace(r, t_s=r.t_s - 1.0))
             if n_gps == 35:
                 out.append(dataclasses.replace(r, t_s=r.t_s + 0.01, num_sats=2))
+            if n_gps == 40:
+                out.append(dataclasses.replace(r, t_s=r.t_s + 500.0))  # far ahead of the IMU
         elif isinstance(r, BaroSample):
             n_baro += 1
             if n_baro == 50:
@@ -83,6 +87,8 @@ def test_degenerate_inputs_are_rejected_counted_and_survived() -> None:
         "imu_duplicate": 1,
         "imu_out_of_order": 1,
         "imu_gap": 1,
+        "imu_time_jump": 1,
+        "gps_future": 1,
         "gps_nan": 1,
         "gps_duplicate": 1,
         "gps_out_of_order": 1,
@@ -119,3 +125,13 @@ def test_covariance_repair_is_counted() -> None:
     np.testing.assert_allclose(P_fixed, P_fixed.T)
     helper.ensure_spd(np.eye(IDX.dim))
     assert helper.repairs == 1
+
+
+def test_real_imu_dropout_is_bridged() -> None:
+    flight = generate(SC)
+    records = [r for r in flight.records if not (isinstance(r, ImuSample) and 6.0 < r.t_s <= 7.5)]
+    result = run_estimator(records, matching_config(SC))
+    assert result.counters["imu_time_jump"] == 1 and result.counters["imu_gap"] == 1
+    assert result.track.t_s[-1] == flight.t_s[-1]
+    err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
+    assert np.abs(err[-200:]).max() < 1.5
