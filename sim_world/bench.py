@@ -1,0 +1,53 @@
+"""``python -m sim_world.bench [SCENARIO] [--repeats 3]``: time to simulate a scenario's flight with every
+non-camera sensor (physics, controller, IMU, GPS, barometer, ideal VO, ground truth); median of repeats."""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+
+from measurements.config import ConfigError
+from sim_world.simulate import simulate
+from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m sim_world.bench", description=__doc__.split("\n")[0])
+    p.add_argument("scenario", nargs="?", default="gps_outage_500s")
+    p.add_argument("--repeats", type=int, default=3)
+    args = p.parse_args(argv)
+    try:
+        spec = load_sim_spec(read_scenario_file(find_scenario(args.scenario)))
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    walls, parts = [], []
+    for _ in range(max(args.repeats, 1)):
+        t0 = time.perf_counter()
+        sim = simulate(spec)
+        walls.append(time.perf_counter() - t0)
+        parts.append(sim.timing_s)
+    flight_s = float(sim.flight.trace.t_s[-1])
+    wall = statistics.median(walls)
+    print(f"{args.scenario}: {flight_s:.0f} s flight at {spec.physics_rate_hz:g} Hz physics")
+    print(
+        f"  simulate (flight + all non-camera sensors): median {wall:.2f} s of {len(walls)} "
+        f"({', '.join(f'{w:.2f}' for w in walls)}), {flight_s / wall:.0f}x real time"
+    )
+    print(
+        f"  of which flight {statistics.median(p['flight_s'] for p in parts):.2f} s, "
+        f"sensors {statistics.median(p['sensors_s'] for p in parts):.2f} s"
+    )
+    t = sim.flight.tracking
+    print(
+        f"  tracking: position RMSE {t.position_rmse_m:.4f} m (max {t.position_max_m:.4f} m), "
+        f"attitude RMSE {t.attitude_rmse_deg:.2f} deg; flown max tilt {t.max_tilt_deg:.1f} deg, "
+        f"max body rate {t.max_body_rate_deg_s:.0f} deg/s"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
