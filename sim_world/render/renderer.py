@@ -36,8 +36,8 @@ class StereoRenderer:
         self._ctx = mujoco.MjrContext(m, mujoco.mjtFontScale.mjFONTSCALE_100)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._ctx)
         self._ctx.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
-        if world_cfg.texture_filter == "bilinear":
-            self._set_min_filter_nearest_mip()
+        self._upload_gray_textures()
+        self._half_fov_rad = float(np.arctan(np.hypot(W / 2.0, H / 2.0) / cam_cfg.fx_px))  # to the image corner
         self._scene = mujoco.MjvScene(m, maxgeom=m.ngeom + 16)
         self._scene.stereo = mujoco.mjtStereo.mjSTEREO_SIDEBYSIDE
         self._opt = mujoco.MjvOption()
@@ -52,14 +52,25 @@ class StereoRenderer:
         self._depth = np.empty((H, 2 * W), np.float32)
         self._sky = SkyFill(world_cfg, self.calib.K, W, H)
 
-    def _set_min_filter_nearest_mip(self) -> None:
-        """GL_LINEAR_MIPMAP_NEAREST on the uploaded textures (MuJoCo sets trilinear and offers no option)."""
-        from OpenGL import GL  # PyOpenGL: what MuJoCo's own EGL/OSMesa context classes are built on
+    def _upload_gray_textures(self) -> None:
+        """Upload the world's grey textures as single-channel GL textures with mipmaps, then drop them.
 
-        for tex_id in self._ctx.texture[: self._ctx.ntexture]:
-            GL.glBindTexture(GL.GL_TEXTURE_2D, int(tex_id))
-            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, GL.GL_LINEAR_MIPMAP_NEAREST)
+        MuJoCo uploads RGB only and offers no filter option, so this sets the GL texture objects of its
+        context directly through PyOpenGL (which MuJoCo's own EGL and OSMesa contexts are built on).
+        """
+        from OpenGL import GL
+
+        min_filter = GL.GL_LINEAR_MIPMAP_NEAREST if self.world_cfg.texture_filter == "bilinear" else None
+        GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+        for tex_id, img in self.world.gray_textures.items():
+            GL.glBindTexture(GL.GL_TEXTURE_2D, int(self._ctx.texture[tex_id]))
+            h, w = img.shape
+            GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_LUMINANCE8, w, h, 0, GL.GL_LUMINANCE, GL.GL_UNSIGNED_BYTE, img)
+            GL.glGenerateMipmap(GL.GL_TEXTURE_2D)
+            if min_filter is not None:
+                GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, min_filter)
         GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        self.world.gray_textures.clear()
 
     def _pose_rig(self, p_w: np.ndarray, R_wb: np.ndarray) -> np.ndarray:
         """Place the rig for IMU pose (p_w, R_wb); returns R_wc of the (left) camera."""
@@ -81,12 +92,16 @@ class StereoRenderer:
         return R_wc
 
     def _cull(self, p_w: np.ndarray, forward_w: np.ndarray) -> None:
-        """Hide object chunks beyond the cull distance or wholly behind the camera."""
+        """Hide terrain tiles and object chunks that lie outside the view cone, or objects beyond their range."""
         w = self.world
-        rel = w.object_centres_m - p_w
-        far = np.linalg.norm(rel, axis=1) - w.object_radii_m > self.world_cfg.cull_distance_m
-        behind = rel @ forward_w < -w.object_radii_m
-        w.model.geom_group[w.object_geom_ids] = np.where(far | behind, GROUP_HIDDEN, GROUP_VISIBLE)
+        rel = w.cull_centres_m - p_w
+        dist = np.linalg.norm(rel, axis=1)
+        r = w.cull_radii_m
+        inside = dist <= r
+        ang = np.arccos(np.clip(rel @ forward_w / np.maximum(dist, 1e-9), -1.0, 1.0))
+        in_cone = ang <= self._half_fov_rad + np.arcsin(np.clip(r / np.maximum(dist, 1e-9), 0.0, 1.0))
+        shown = inside | (in_cone & (dist - r <= w.cull_max_range_m))
+        w.model.geom_group[w.cull_geom_ids] = np.where(shown, GROUP_VISIBLE, GROUP_HIDDEN)
 
     def _draw(self, with_depth: bool = False) -> None:
         self._gl.make_current()

@@ -19,6 +19,7 @@ ZNEAR_M = 0.2
 ZFAR_M = 20000.0
 GROUP_VISIBLE, GROUP_HIDDEN = 1, 3  # objects in the hidden group are culled (not drawn)
 _RING_TEXTURE_PX = 2048
+_TILE_PAD_PX = 16  # neighbour texels around each terrain tile's texture (clean filtering down to mip level 4)
 _RING_DROP_M = 1.5  # the ring sits this far below the fine terrain, which covers it where both exist
 
 
@@ -30,40 +31,100 @@ class RenderWorld:
     data: mujoco.MjData
     camera_id: int
     mocap_id: int
-    object_geom_ids: np.ndarray  # (k,) geoms of merged object meshes
-    object_centres_m: np.ndarray  # (k, 3)
-    object_radii_m: np.ndarray  # (k,)
+    cull_geom_ids: np.ndarray  # (k,) geoms drawn only when in view: terrain tiles and merged object meshes
+    cull_centres_m: np.ndarray  # (k, 3) bounding-sphere centres
+    cull_radii_m: np.ndarray  # (k,)
+    cull_max_range_m: np.ndarray  # (k,) not drawn beyond this distance (inf for terrain tiles)
+    gray_textures: dict[int, np.ndarray]  # model texture id -> grey image to upload (emptied by the renderer)
 
 
-def _add_hfield(spec: mujoco.MjSpec, name: str, heights_m: np.ndarray, half_m: float, drop_m: float) -> None:
-    """Heightfield geom from a (rows = y north, cols = x east) grid of world heights."""
-    lo, hi = float(heights_m.min()), float(heights_m.max())
-    span = max(hi - lo, 1e-3)
+def _add_hfield(
+    spec: mujoco.MjSpec,
+    name: str,
+    heights_m: np.ndarray,
+    half_m: float,
+    centre_m: tuple[float, float, float],
+    lo_m: float,
+    span_m: float,
+    material: str | None = None,
+) -> None:
+    """Heightfield geom from a (rows = y north, cols = x east) grid of world heights, normalised over
+    [lo_m, lo_m + span_m] (shared by all terrain tiles, so that shared edge samples are bit-identical).
+
+    The compiler rescales user data to [0, 1] per hfield, so the elevations go in after compiling
+    (``_set_elevations``); the placeholder spans [0, 1] so that what the compiler derives stays right.
+    """
     n_rows, n_cols = heights_m.shape
-    hf = spec.add_hfield(name=name, size=[half_m, half_m, span, 1.0], nrow=n_rows, ncol=n_cols)
-    hf.userdata = ((heights_m - lo) / span).ravel().tolist()
+    hf = spec.add_hfield(name=name, size=[half_m, half_m, span_m, 1.0], nrow=n_rows, ncol=n_cols)
+    hf.userdata = [0.0] * (n_rows * n_cols - 1) + [1.0]
+    x, y, z = centre_m
     spec.worldbody.add_geom(
         name=name,
         type=mujoco.mjtGeom.mjGEOM_HFIELD,
         hfieldname=name,
-        material=name,
-        pos=[0, 0, lo - drop_m],
+        material=material or name,
+        pos=[x, y, z + lo_m],
         contype=0,
         conaffinity=0,
         group=0,
     )
 
 
-def _add_texture(spec: mujoco.MjSpec, name: str, gray_map: np.ndarray, repeat: float) -> None:
-    """A grey texture (map order: row 0 = south) as RGB, and a matte material mapping it ``repeat`` times."""
-    img = np.ascontiguousarray(gray_map[::-1])  # MuJoCo texture row 0 is the north edge of the hfield
-    n_rows, n_cols = img.shape
-    tex = spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, width=n_cols, height=n_rows, nchannel=3)
-    rgb = np.empty((n_rows, n_cols, 3), np.uint8)
-    rgb[...] = img[..., None]
-    tex.data = rgb.tobytes()
+def _set_elevations(model: mujoco.MjModel, name: str, heights_m: np.ndarray, lo_m: float, span_m: float) -> None:
+    """Write the normalised elevations of hfield ``name`` into the compiled model."""
+    h = model.hfield(name)
+    adr, n = int(model.hfield_adr[h.id]), int(h.nrow[0] * h.ncol[0])
+    model.hfield_data[adr : adr + n] = ((heights_m - lo_m) / span_m).ravel()
+
+
+def _add_texture(spec: mujoco.MjSpec, name: str, gray_map: np.ndarray, repeat: float, uploads: dict) -> None:
+    """A matte material mapping grey texture ``gray_map`` (map order: row 0 = south) ``repeat`` times.
+
+    MuJoCo's classic renderer uploads only RGB(A) textures, three times the memory of grey in the model and
+    on the GL side; so the model holds a 4x4 placeholder and the renderer uploads the grey image itself
+    (``uploads[name]``, rows in MuJoCo's order: row 0 is the north edge of the hfield).
+    """
+    uploads[name] = np.ascontiguousarray(gray_map[::-1])
+    tex = spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, width=4, height=4, nchannel=3)
+    tex.data = bytes([128]) * (4 * 4 * 3)
     mat = spec.add_material(name=name, texrepeat=[repeat, repeat], specular=0.0, shininess=0.0, reflectance=0.0)
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = name
+
+
+def _add_terrain_tiles(
+    spec: mujoco.MjSpec, terrain: Terrain, texture: np.ndarray, tiles: int, uploads: dict
+) -> list[tuple]:
+    """The terrain as tiles x tiles hfields sharing edge samples, so that tiles out of view cost nothing
+    (terrain triangles are the renderer's main cost). Returns (name, centre, radius, heights, lo, span).
+
+    MuJoCo maps an hfield's texture centred on the hfield, u = 1/2 + texrepeat * x_local / (2 half-size),
+    and wraps it. Each tile gets its crop of the one texture padded by ``_TILE_PAD_PX`` texels of its
+    neighbours, with texrepeat = T / (T + 2 pad), so that the crop maps exactly onto the tile and filtering at
+    its edges reads the true neighbouring texels: no seams, and one texture laid once over the whole terrain.
+    """
+    H = terrain.heights_m
+    n = H.shape[0]
+    N = texture.shape[0]
+    if (n - 1) % tiles or N % tiles:
+        raise ValueError(f"terrain_tiles={tiles} must divide the {n - 1} terrain cells and the {N} texels per side")
+    k, T, pad = (n - 1) // tiles, N // tiles, _TILE_PAD_PX
+    padded = np.pad(texture, pad, mode="edge")
+    size_m = terrain.config.size_m
+    tile_m = size_m / tiles
+    lo, span = float(H.min()), max(float(H.max() - H.min()), 1e-3)
+    out = []
+    for i in range(tiles):  # rows: south to north
+        for j in range(tiles):  # columns: west to east
+            name = f"terrain_{i}_{j}"
+            block = H[i * k : (i + 1) * k + 1, j * k : (j + 1) * k + 1]
+            centre = (-size_m / 2 + (j + 0.5) * tile_m, -size_m / 2 + (i + 0.5) * tile_m)
+            crop = padded[i * T : (i + 1) * T + 2 * pad, j * T : (j + 1) * T + 2 * pad]
+            _add_texture(spec, name, crop, T / (T + 2 * pad), uploads)
+            _add_hfield(spec, name, block, tile_m / 2, (*centre, 0.0), lo, span)
+            z_mid = 0.5 * (float(block.min()) + float(block.max()))
+            radius = float(np.hypot(tile_m / np.sqrt(2.0), 0.5 * (block.max() - block.min())))
+            out.append((name, np.array([*centre, z_mid]), radius, block, lo, span))
+    return out
 
 
 def _ring_heights(terrain: Terrain) -> np.ndarray:
@@ -91,12 +152,15 @@ def build_world(cfg: RenderWorldConfig, cam: CameraConfig, terrain: Terrain) -> 
     vis.headlight.ambient = vis.headlight.diffuse = vis.headlight.specular = [0.0, 0.0, 0.0]
 
     look = build_look(cfg, c.size_m)
-    _add_texture(spec, "terrain", look.texture, 1.0)
-    _add_hfield(spec, "terrain", terrain.heights_m, c.size_m / 2, 0.0)
+    uploads: dict[str, np.ndarray] = {}
+    tiles = _add_terrain_tiles(spec, terrain, look.texture, cfg.terrain_tiles, uploads)
     if cfg.ring and c.ring_size_m > c.size_m:
         small = cv2.resize(look.texture, (_RING_TEXTURE_PX, _RING_TEXTURE_PX), interpolation=cv2.INTER_AREA)
-        _add_texture(spec, "ring", small, c.ring_size_m / c.size_m)
-        _add_hfield(spec, "ring", _ring_heights(terrain), c.ring_size_m / 2, _RING_DROP_M)
+        _add_texture(spec, "ring", small, c.ring_size_m / c.size_m, uploads)
+        ring = _ring_heights(terrain)
+        lo, span = float(ring.min()), max(float(ring.max() - ring.min()), 1e-3)
+        _add_hfield(spec, "ring", ring, c.ring_size_m / 2, (0.0, 0.0, -_RING_DROP_M), lo, span)
+        tiles.append(("ring", None, None, ring, lo, span))
 
     az, el = np.deg2rad(cfg.sun_azimuth_deg), np.deg2rad(cfg.sun_elevation_deg)
     sun_dir = -np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
@@ -140,14 +204,19 @@ def build_world(cfg: RenderWorldConfig, cam: CameraConfig, terrain: Terrain) -> 
     fovy_deg = float(np.rad2deg(2.0 * np.arctan(cam.height_px / (2.0 * cam.fx_px))))
     body.add_camera(name="stereo", fovy=fovy_deg, ipd=cam.baseline_m)
     model = spec.compile()
+    for name, _, _, heights, lo, span in tiles:
+        _set_elevations(model, name, heights, lo, span)
+    tiles = [t[:3] for t in tiles if t[1] is not None]
     data = mujoco.MjData(model)
-    ids = np.array([model.geom(m.name).id for m in meshes], dtype=int)
+    ids = [model.geom(name).id for name, _, _ in tiles] + [model.geom(m.name).id for m in meshes]
     return RenderWorld(
         model=model,
         data=data,
         camera_id=model.camera("stereo").id,
         mocap_id=int(model.body("stereo_rig").mocapid[0]),
-        object_geom_ids=ids,
-        object_centres_m=np.array([m.centre_m for m in meshes]).reshape(-1, 3),
-        object_radii_m=np.array([m.radius_m for m in meshes]),
+        cull_geom_ids=np.array(ids, dtype=int),
+        cull_centres_m=np.array([c for _, c, _ in tiles] + [m.centre_m for m in meshes]).reshape(-1, 3),
+        cull_radii_m=np.array([r for _, _, r in tiles] + [m.radius_m for m in meshes]),
+        cull_max_range_m=np.r_[np.full(len(tiles), np.inf), np.full(len(meshes), cfg.cull_distance_m)],
+        gray_textures={model.texture(name).id: img for name, img in uploads.items()},
     )
