@@ -401,6 +401,7 @@ class Ekf:
         R_b, p_b, cov_b, t_from = ev.data
         if abs(x.t_clone_s - t_from) > cfg.vo.clone_time_tol_s:
             rec = rejected("vo", ev.t_s, "clone_mismatch", 6, self._gates["vo"])
+            x = x._replace(T_vo=None)  # a missing link: the pseudo-absolute chain re-anchors at the next clone
         else:
             pseudo = cfg.vo.vo_mode == "pseudo_absolute" and ev.t_s <= cfg.vo.pseudo_absolute_until_s
             update = update_vo_pseudo_absolute if pseudo else update_vo_relative
