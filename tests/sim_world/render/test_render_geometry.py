@@ -1,5 +1,7 @@
 """Rendered geometry against the calibration: projection of known points, depth, disparity."""
 
+import dataclasses
+
 import cv2
 import mujoco
 import numpy as np
@@ -96,3 +98,15 @@ def test_bad_poses_are_refused_with_their_name(marker_scene):
         r.render(0.0, np.array([0.0, np.nan, 10.0]), R_WB)
     with pytest.raises(ValueError, match="R_wb must be a 3x3 rotation"):
         r.render(0.0, P_W, 2.0 * R_WB)
+
+
+def test_terrain_tiles_render_the_same_ground(terrain):
+    world = RenderWorldConfig(texture_px=1024, trees=0, buildings=0, cars=0)
+    p, R = np.array([30.0, -20.0, float(terrain.height_m(30.0, -20.0)) + 40.0]), R_wb_heading(135.0, pitch_deg=-20.0)
+    images = []
+    for tiles in (1, 8):
+        with StereoRenderer(dataclasses.replace(world, terrain_tiles=tiles), CameraConfig(), terrain, seed=1) as r:
+            images.append(r.render_clean(p, R)[0].astype(float))
+    assert np.abs(images[0] - images[1]).mean() < 0.5
+    with pytest.raises(ValueError, match="terrain_tiles=3"):
+        StereoRenderer(dataclasses.replace(world, terrain_tiles=3), CameraConfig(), terrain, seed=1)
