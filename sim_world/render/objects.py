@@ -16,7 +16,7 @@ from sim_world.render.texture import FOREST, MEADOW, SOIL, TerrainLook
 from sim_world.rng import stream
 from sim_world.terrain import Terrain
 
-MATERIALS = {"foliage": 0.22, "wall": 0.75, "car": 0.45}  # grey albedo
+MATERIALS = {"dark": 0.22, "mid": 0.45, "light": 0.75}  # grey albedo: foliage and roofs, bark and cars, walls
 
 
 @dataclass(frozen=True)
@@ -57,25 +57,28 @@ def _tree(rng: np.random.Generator) -> list[tuple[str, np.ndarray, np.ndarray]]:
     r = rng.uniform(0.18, 0.3) * h
     crown = _prism(6, r, 0.0, 0.25 * h, h, top=False)
     trunk = _prism(4, 0.06 * r + 0.1, 0.06 * r + 0.1, -0.5, 0.3 * h, top=False)
-    return [("foliage", *crown), ("car", *trunk)]
+    return [("dark", *crown), ("mid", *trunk)]
 
 
-def _box(rng_w: float, d: float, z0: float, z1: float, shrink_top: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+def _box(
+    length_m: float, width_m: float, z0: float, z1: float, shrink_top: float = 1.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-top box (top face scaled by ``shrink_top``), its length along x."""
     s = np.sqrt(2) / 2
     v, f = _prism(4, s, shrink_top * s, z0, z1, top=True)
-    return v * np.array([rng_w, d, 1.0]), f
+    return v * np.array([length_m, width_m, 1.0]), f
 
 
 def _building(rng: np.random.Generator) -> list[tuple[str, np.ndarray, np.ndarray]]:
     w, d, h = rng.uniform(6.0, 18.0), rng.uniform(6.0, 14.0), rng.uniform(3.0, 12.0)
     walls = _box(w, d, -1.0, h)
     roof_v, roof_f = _prism(4, np.sqrt(2) / 2, 0.0, h, h + rng.uniform(1.5, 4.0), top=False)
-    return [("wall", *walls), ("foliage", roof_v * np.array([w, d, 1.0]), roof_f)]
+    return [("light", *walls), ("dark", roof_v * np.array([w, d, 1.0]), roof_f)]
 
 
 def _car(rng: np.random.Generator) -> list[tuple[str, np.ndarray, np.ndarray]]:
     length = rng.uniform(3.8, 4.8)
-    return [("car", *_box(length, 1.8, 0.0, 0.8)), ("wall", *_box(0.55 * length, 1.6, 0.8, 1.4, 0.8))]
+    return [("mid", *_box(length, 1.8, 0.0, 0.8)), ("light", *_box(0.55 * length, 1.6, 0.8, 1.4, 0.8))]
 
 
 def _placements(cfg: RenderWorldConfig, look: TerrainLook, rng: np.random.Generator):

@@ -61,7 +61,7 @@ def test_objects_are_merged_and_stand_on_the_terrain():
     look = build_look(cfg, terrain.config.size_m)
     meshes = build_objects(cfg, look, terrain)
     assert 8 <= len(meshes) <= 8 * 8 * 3
-    foliage = [m for m in meshes if m.material == "foliage"]
+    foliage = [m for m in meshes if m.material == "dark"]  # crowns (and roofs)
     assert sum(len(m.faces) for m in meshes) < 30 * (400 + 60 + 20)
     for m in meshes:
         assert m.faces.max() < len(m.vertices)
