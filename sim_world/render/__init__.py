@@ -15,7 +15,13 @@ configure_backend()
 
 from sim_world.render.calibration import calibration_yaml, make_calibration  # noqa: E402
 from sim_world.render.config import CameraConfig, RenderWorldConfig  # noqa: E402
-from sim_world.render.dataset import CleanFrameCache, read_frame, write_frames  # noqa: E402
+from sim_world.render.dataset import (  # noqa: E402
+    CleanFrameCache,
+    read_frame,
+    write_frame_index,
+    write_frames,
+    write_sensor_yaml,
+)
 from sim_world.render.poses import frame_times, poses_at  # noqa: E402
 from sim_world.render.renderer import StereoRenderer  # noqa: E402
 from sim_world.render.stream import RenderWorkerError, stream_frames  # noqa: E402
@@ -33,5 +39,7 @@ __all__ = [
     "poses_at",
     "read_frame",
     "stream_frames",
+    "write_frame_index",
     "write_frames",
+    "write_sensor_yaml",
 ]

@@ -118,10 +118,17 @@ def main(argv: list[str] | None = None) -> None:
             cpu_ms = (time.process_time() - c0) / args.frames * 1e3
             results[agl] = rate
             noisy = np.mean([len(cv2.imencode(".png", f.left, PNG_PARAMS)[1]) for f in frames[::10]])
+            clean = np.mean(
+                [
+                    len(cv2.imencode(".png", np.hstack(r.render_clean(pi, Ri)), PNG_PARAMS)[1])
+                    for pi, Ri in zip(p[::10], R[::10], strict=True)
+                ]
+            )
             print(
                 f"single process, {agl:5.0f} m AGL: {rate:5.1f} pairs/s (x{rate / base:.2f} of trivial), "
-                f"{cpu_ms:.1f} CPU-ms/pair; "
-                f"PNG {noisy / 1e3:.0f} kB/image, {2 * noisy * 7200 / 1e9:.1f} GB per 720 s at 10 Hz"
+                f"{cpu_ms:.1f} CPU-ms/pair; dataset PNG {noisy / 1e3:.0f} kB/image = "
+                f"{2 * noisy * 7200 / 1e9:.1f} GB per 720 s at 10 Hz; clean cache {clean / 1e3:.0f} kB/pair = "
+                f"{clean * 7200 / 1e9:.1f} GB per 720 s"
             )
     print(f"RSS: {rss:.0f} MB with one renderer ({rss - rss0:.0f} MB for the renderer)")
     for agl in (10.0, 150.0):

@@ -41,20 +41,26 @@ def write_frames(frames: Iterable[StereoFrame], mav0: str | Path, rate_hz: float
     dirs = [mav0 / f"cam{i}" / "data" for i in (0, 1)]
     for d in dirs:
         d.mkdir(parents=True, exist_ok=True)
-    rows: list[str] = []
+    times: list[float] = []
     calib = None
     for f in frames:
         name = f"{t_ns(f.t_s)}.png"
         for d, img in zip(dirs, (f.left, f.right), strict=True):
             if not cv2.imwrite(str(d / name), img, PNG_PARAMS):
                 raise OSError(f"cannot write {d / name}")
-        rows.append(f"{t_ns(f.t_s)},{name}\n")
+        times.append(f.t_s)
         calib = f.calib
-    for i in (0, 1):
-        atomic_write_text(mav0 / f"cam{i}" / "data.csv", "#timestamp [ns],filename\n" + "".join(rows))
+    write_frame_index(mav0, times)
     if calib is not None:
         write_sensor_yaml(mav0, calib, rate_hz)
-    return len(rows)
+    return len(times)
+
+
+def write_frame_index(mav0: str | Path, times_s: Iterable[float]) -> None:
+    """``cam0/data.csv`` and ``cam1/data.csv`` (``#timestamp [ns],filename``) for frames at ``times_s``."""
+    rows = "".join(f"{t_ns(t)},{t_ns(t)}.png\n" for t in times_s)
+    for i in (0, 1):
+        atomic_write_text(Path(mav0) / f"cam{i}" / "data.csv", "#timestamp [ns],filename\n" + rows)
 
 
 def read_frame(mav0: str | Path, t_s: float, calib: StereoCalibration) -> StereoFrame:
