@@ -83,3 +83,15 @@ def residual_jacobian_pose(cam: StereoCamera, P_c: np.ndarray) -> np.ndarray:
     skew_P[:, 0, 1], skew_P[:, 0, 2], skew_P[:, 1, 2] = -Z, Y, -X
     skew_P[:, 1, 0], skew_P[:, 2, 0], skew_P[:, 2, 1] = Z, -Y, X
     return np.concatenate([D @ skew_P, -D], axis=2)
+
+
+def residual_whitening(S: np.ndarray, has_right: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) L^-1 with L L^T = S, the (u_l, v_l, u_r) residual covariances; where the right match is
+    missing (``has_right`` False) the u_r row is decoupled and zeroed, so it contributes nothing."""
+    S = S.copy()
+    S[~has_right, 2, :2] = 0.0
+    S[~has_right, :2, 2] = 0.0
+    S[~has_right, 2, 2] = 1.0
+    L_inv = np.linalg.inv(np.linalg.cholesky(S))
+    L_inv[~has_right, 2, :] = 0.0
+    return L_inv

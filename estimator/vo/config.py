@@ -37,7 +37,7 @@ class VoConfig:
     huber_k: float = field(default=2.45, metadata=_r(0.1, None))  # on the whitened residual norm
     reprojection_weight: float = field(default=0.5, metadata=_r(0.0, 1.0))  # Eq. 8 w, in [0, 1)
     lm_iterations: int = field(default=10, metadata=_r(1, 100))
-    min_variance_factor: float = field(default=0.1, metadata=_r(0.0, None))  # floor of the a-posteriori factor
+    min_variance_factor: float = field(default=1.0, metadata=_r(0.0, None))  # floor of the a-posteriori factor
     min_inliers: int = field(default=15, metadata=_r(6, None))
     prior_floor_sigma_m: float = field(default=0.005, metadata=_r(0.0, None))  # added to the prior's sigmas,
     prior_floor_sigma_rad: float = field(default=5e-4, metadata=_r(0.0, None))  # so it never pins the pose

@@ -17,6 +17,7 @@ import numpy as np
 class Keyframe:
     kf_id: int
     T_mc: np.ndarray  # (4, 4) left camera in the map frame
+    cov_X: np.ndarray  # noqa: N815  (6, 6) tracking covariance, Eq. 14 chart of the camera-from-map pose
     uids: np.ndarray  # (K,) landmark ids observed
     obs: np.ndarray  # (K, 3) (u_l, v_l, u_r)
     has_right: np.ndarray  # (K,)
@@ -35,6 +36,7 @@ class LocalMap:
         self.cov_m = np.zeros((capacity, 3, 3))
         self.uv = np.zeros((capacity, 2))  # left pixel in the last tracked frame
         self.T_mk = np.tile(np.eye(4), (capacity, 1, 1))  # anchor keyframe pose
+        self.anchor_cov_X = np.zeros((capacity, 6, 6))  # and its tracking covariance
         self.anchor_kf = np.full(capacity, -1, dtype=np.int64)
         self.P0 = np.zeros((capacity, 3))  # anchor bearing (x0, y0, 1)
         self.anchor_obs = np.zeros((capacity, 3))  # (u_l, v_l, u_r) in the anchor keyframe

@@ -93,7 +93,8 @@ class LongRangeStereoVO:
         self._T_mc = np.eye(4)
         self._cov_X = None
         empty = np.zeros(0, dtype=int)
-        self._insert_keyframe(frame, cam, np.eye(4), empty, np.zeros((0, 3)), np.zeros(0, dtype=bool), initial=True)
+        no_obs = (empty, np.zeros((0, 3)), np.zeros(0, dtype=bool))
+        self._insert_keyframe(frame, cam, np.eye(4), np.zeros((6, 6)), *no_obs, initial=True)
 
     def _track(self, frame: StereoFrame, cam: StereoCamera, prior: RelativePose | None) -> RelativePose | None:
         c, m = self.config, self.map
@@ -136,7 +137,7 @@ class LongRangeStereoVO:
         self._frames_since_kf += 1
         n_new = 0
         if self._need_keyframe(len(keep), T_mc, median_depth):
-            n_new = self._insert_keyframe(frame, cam, T_mc, keep, obs, has_right)
+            n_new = self._insert_keyframe(frame, cam, T_mc, res.cov, keep, obs, has_right)
         self._T_mc, self._cov_X, self._T_rel_last = T_mc, res.cov, T_c0c1
         counts = {
             "features": int(len(idx) + n_new),
@@ -213,8 +214,18 @@ class LongRangeStereoVO:
             m.rho[s], m.var_rho[s], m.P0[s], T_1k[:, :3, :3], T_1k[:, :3, 3], xy_1, disparity[sel], self._id_params(cam)
         )
         rho = np.maximum(rho, c.min_rho_per_m)
+        var = np.maximum(var, self._anchor_error_var(cam, m.P0[s], T_1k, xy_1))
         self._set_ray_points(cam, s, rho, var)
         m.is_map[s] = np.sqrt(var) < c.converged_rel_sigma * rho
+
+    def _anchor_error_var(self, cam: StereoCamera, P0: np.ndarray, T_1k: np.ndarray, xy_1: np.ndarray) -> np.ndarray:
+        """Floor of var(rho): the anchor bearing's own pixel error (sigma_px), common to every Eq. 5
+        observation, is not averaged down by the product of Eq. 6 (a deviation that keeps map points honest)."""
+        R_10, t_10 = T_1k[:, :3, :3], T_1k[:, :3, 3]
+        sig = self.config.sigma_px
+        var_x = inverse_depth.pseudo_baseline_observation(xy_1[:, 0], P0, R_10, t_10, 0, cam.fx_px, sig)[1]
+        var_y = inverse_depth.pseudo_baseline_observation(xy_1[:, 1], P0, R_10, t_10, 1, cam.fy_px, sig)[1]
+        return np.nan_to_num(np.fmin(var_x, var_y), nan=0.0)
 
     def _id_params(self, cam: StereoCamera) -> inverse_depth.InverseDepthParams:
         c = self.config
@@ -233,6 +244,7 @@ class LongRangeStereoVO:
         frame: StereoFrame,
         cam: StereoCamera,
         T_mc: np.ndarray,
+        cov_X: np.ndarray,
         keep: np.ndarray,
         obs: np.ndarray,
         has_right: np.ndarray,
@@ -247,7 +259,7 @@ class LongRangeStereoVO:
         self._next_kf_id += 1
         with self._timer("mapping"):
             if c.long_range and len(keep):
-                self._triangulate_candidates(cam, T_mc, keep, obs, has_right)
+                self._triangulate_candidates(cam, T_mc, cov_X, keep, obs, has_right)
         with self._timer("detection"):
             new_uv = detect_grid(
                 frame.left, m.uv[keep], c.grid_cols, c.grid_rows, c.features_per_cell, c.fast_threshold,
@@ -259,10 +271,10 @@ class LongRangeStereoVO:
                 c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey,
             )  # fmt: skip
         with self._timer("mapping"):
-            new = self._add_landmarks(cam, T_mc, kf_id, new_uv, d, initial)
+            new = self._add_landmarks(cam, T_mc, cov_X, kf_id, new_uv, d, initial)
             m.keyframes.append(
                 Keyframe(
-                    kf_id, T_mc.copy(), np.concatenate([m.uid[keep], m.uid[new]]),
+                    kf_id, T_mc.copy(), cov_X.copy(), np.concatenate([m.uid[keep], m.uid[new]]),
                     np.concatenate([obs, m.anchor_obs[new]]),
                     np.concatenate([has_right, np.ones(len(new), dtype=bool)]),
                 )
@@ -275,7 +287,14 @@ class LongRangeStereoVO:
         return len(new)
 
     def _add_landmarks(
-        self, cam: StereoCamera, T_mc: np.ndarray, kf_id: int, uv: np.ndarray, d: np.ndarray, initial: bool
+        self,
+        cam: StereoCamera,
+        T_mc: np.ndarray,
+        cov_X: np.ndarray,
+        kf_id: int,
+        uv: np.ndarray,
+        d: np.ndarray,
+        initial: bool,
     ) -> np.ndarray:
         """New features: static-stereo map points (stereo mode) or inverse-depth candidates (Sec. 3.1, 3.3)."""
         c, m = self.config, self.map
@@ -295,6 +314,7 @@ class LongRangeStereoVO:
         if len(s) == 0:
             return s
         m.T_mk[s] = T_mc
+        m.anchor_cov_X[s] = cov_X
         m.anchor_kf[s] = kf_id
         m.uv[s] = uv[rows]
         m.anchor_obs[s] = np.column_stack([uv[rows], uv[rows, 0] - d[rows]])
@@ -307,7 +327,13 @@ class LongRangeStereoVO:
         return s
 
     def _triangulate_candidates(
-        self, cam: StereoCamera, T_mc: np.ndarray, keep: np.ndarray, obs: np.ndarray, has_right: np.ndarray
+        self,
+        cam: StereoCamera,
+        T_mc: np.ndarray,
+        cov_X: np.ndarray,
+        keep: np.ndarray,
+        obs: np.ndarray,
+        has_right: np.ndarray,
     ) -> None:
         """Sec. 3.2, Fig. 3: four-ray triangulation of candidates between their anchor and this keyframe."""
         c, m = self.config, self.map
@@ -331,9 +357,10 @@ class LongRangeStereoVO:
         R_cm = np.concatenate([T_km[:, :3, :3], np.broadcast_to(T_cm[:3, :3], (len(s), 3, 3))])
         t_cm = np.concatenate([T_km[:, :3, 3], np.broadcast_to(T_cm[:3, 3], (len(s), 3))])
         two_obs = np.concatenate([m.anchor_obs[s], obs[sel][ok]])
+        pose_cov = np.concatenate([m.anchor_cov_X[s], np.broadcast_to(cov_X, (len(s), 6, 6))])
         P, cov, good = refine_points(
             cam, P_new, np.tile(np.arange(len(s)), 2), R_cm, t_cm, two_obs, np.ones(2 * len(s), dtype=bool),
-            c.sigma_px, c.huber_k, c.ba_iterations,
+            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov,
         )  # fmt: skip
         s = s[good]
         m.P_m[s], m.cov_m[s], m.is_map[s] = P[good], cov[good], True
@@ -341,7 +368,7 @@ class LongRangeStereoVO:
     def _local_ba(self, cam: StereoCamera) -> None:
         """Sec. 3.4: structure-only BA of map points seen by at least two window keyframes."""
         c, m = self.config, self.map
-        pts, R_cm, t_cm, obs, has_right = [], [], [], [], []
+        pts, R_cm, t_cm, obs, has_right, pose_cov = [], [], [], [], [], []
         for kf in m.keyframes:
             s = m.slots_of(kf.uids)
             valid = s >= 0
@@ -352,6 +379,7 @@ class LongRangeStereoVO:
             t_cm.append(np.broadcast_to(T_cm[:3, 3], (int(valid.sum()), 3)))
             obs.append(kf.obs[valid])
             has_right.append(kf.has_right[valid])
+            pose_cov.append(np.broadcast_to(kf.cov_X, (int(valid.sum()), 6, 6)))
         pts_all = np.concatenate(pts)
         _, index, n_obs = np.unique(pts_all, return_inverse=True, return_counts=True)
         use = n_obs[index] >= 2
@@ -361,6 +389,7 @@ class LongRangeStereoVO:
         P, cov, good = refine_points(
             cam, m.P_m[slots_used], index, np.concatenate(R_cm)[use], np.concatenate(t_cm)[use],
             np.concatenate(obs)[use], np.concatenate(has_right)[use], c.sigma_px, c.huber_k, c.ba_iterations,
+            np.concatenate(pose_cov)[use],
         )  # fmt: skip
         s = slots_used[good]
         m.P_m[s], m.cov_m[s] = P[good], cov[good]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose
+from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose, residual_whitening
 from measurements import so3
 
 _MIN_DEPTH_M = 0.1
@@ -77,11 +77,7 @@ def whitening(
         P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
         J = residual_jacobian_point(cam, P_c, R_cm)
         S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
-    S[~has_right, 2, :2] = 0.0
-    S[~has_right, :2, 2] = 0.0
-    L_inv = np.linalg.inv(np.linalg.cholesky(S))
-    L_inv[~has_right, 2, :] = 0.0
-    return L_inv
+    return residual_whitening(S, has_right)
 
 
 def track_pose(
