@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -32,6 +32,7 @@ from estimator.updates.vo_relative import predict_relative, update_vo_relative, 
 from measurements import BaroSample, GpsFix, ImuSample, RelativePose, UpdateRecord
 
 _SYMMETRISE_EVERY = 100  # IMU steps between explicit symmetrisations of P during pure propagation
+_TRIM_EVERY = 16  # IMU steps between ring-buffer trims (the buffer holds buffer_s plus at most this many)
 _KIND_ORDER = {"gps": 0, "baro": 1, "vo": 2, "clone": 3}  # same-time events: absolute first, clone last
 
 
@@ -53,7 +54,7 @@ class _Step:
     x0: NavState
     P0: np.ndarray
     symmetrise: bool
-    events: list[_Event] = field(default_factory=list)
+    events: list[_Event]
     x1: NavState | None = None
     P1: np.ndarray | None = None
 
@@ -95,6 +96,7 @@ class Ekf:
         self._baro_ref: BaroReference | None = None
         self._baro_align: list[float] = []
         self._n_steps = 0
+        self._max_dt = config.imu.max_dt_s
         self._imu_jump_t: float | None = None
 
     # ---- public state -------------------------------------------------------------------------------
@@ -157,15 +159,17 @@ class Ekf:
         if dt > self.config.imu.max_dt_s:
             self.count("imu_gap")  # bridged in sub-steps with this sample held (zero-order hold)
         self._n_steps += 1
-        step = _Step(self._x.t_s, s.t_s, gyro, accel, self._x, self._P, self._n_steps % _SYMMETRISE_EVERY == 0)
-        n_due = 0
-        while n_due < len(self._pending) and self._pending[n_due].t_s <= s.t_s:
-            n_due += 1
-        step.events, self._pending = self._pending[:n_due], self._pending[n_due:]
+        events: list[_Event] = []
+        if self._pending and self._pending[0].t_s <= s.t_s:
+            n_due = bisect.bisect_right(self._pending, s.t_s, key=lambda e: e.t_s)
+            events, self._pending = self._pending[:n_due], self._pending[n_due:]
+        symmetrise = self._n_steps % _SYMMETRISE_EVERY == 0
+        step = _Step(self._x.t_s, s.t_s, gyro, accel, self._x, self._P, symmetrise, events)
         self._execute(step)
         self._steps.append(step)
         self._x, self._P = step.x1, step.P1
-        self._trim()
+        if self._n_steps % _TRIM_EVERY == 0:
+            self._trim()
 
     def process_gps(self, fix: GpsFix) -> None:
         """Queue a GPS update (Eq. 39-40) at ``fix.t_s``; the first fix sets the nav origin."""
@@ -364,6 +368,9 @@ class Ekf:
         x, P, t = step.x0, step.P0, step.t0
         if step.symmetrise:
             P = 0.5 * (P + P.T)
+        if not step.events and t_stop is None and step.t1 - t <= self._max_dt:  # the common case
+            step.x1, step.P1 = self.helper.propagate(x, P, step.gyro, step.accel, step.t1 - t, step.t1)
+            return step.x1, step.P1
         for ev in step.events:
             if t_stop is not None and ev.t_s > t_stop:
                 break
@@ -381,10 +388,13 @@ class Ekf:
     def _span(
         self, x: NavState, P: np.ndarray, gyro: np.ndarray, accel: np.ndarray, t0: float, t1: float
     ) -> tuple[NavState, np.ndarray]:
-        """Propagate from t0 to t1 with one held sample, in sub-steps of at most ``imu.max_dt_s``."""
+        """Propagate from t0 to t1 with one held sample, in sub-steps of at most ``imu.max_dt_s``.
+
+        Spans under 1 ns (a measurement time that differs from an IMU time by rounding) are not integrated.
+        """
         dt = t1 - t0
-        if dt <= 0.0:
-            return x, P
+        if dt < 1e-9:
+            return (x if dt <= 0.0 else x._replace(t_s=t1)), P
         n = max(1, math.ceil(dt / self.config.imu.max_dt_s - 1e-9))
         for i in range(1, n + 1):
             x, P = self.helper.propagate(x, P, gyro, accel, dt / n, t1 if i == n else t0 + i * dt / n)
