@@ -282,7 +282,10 @@ class Ekf:
             self._commit(step)
         self._steps, self._head = [], 0
         for ev in self._pending:
-            self._reject(ev.kind, ev.t_s, "unprocessed")
+            if ev.kind == "clone":
+                self.count("clone_unprocessed")
+            else:
+                self._reject(ev.kind, ev.t_s, "unprocessed")
         self._pending = []
 
     # ---- internals ----------------------------------------------------------------------------------
