@@ -2,7 +2,10 @@
 OSMesa as the fallback, and one clear error when neither can be had.
 
 ``configure_backend()`` must run before ``mujoco`` is first imported (this package's ``__init__`` calls it):
-MuJoCo picks its GL platform at import time from ``MUJOCO_GL``.
+MuJoCo picks its GL platform at import time from ``MUJOCO_GL``, and its import fails outright when that names
+a library that is not installed. So a request that cannot be served is remembered in ``MAVFUSION_GL`` (which
+worker processes inherit), MuJoCo is told ``MUJOCO_GL=disable`` (physics still works), and
+``create_context`` raises ``GLUnavailableError`` naming the packages to install.
 """
 
 from __future__ import annotations
@@ -16,21 +19,31 @@ INSTALL_HINT = (
     "or for OSMesa (apt-get install libosmesa6), or set MUJOCO_GL=egl|osmesa to one that is installed"
 )
 _LIBS = {"egl": "EGL", "osmesa": "OSMesa"}
+_WINDOWED = ("glfw", "glx", "enable", "enabled", "on", "true", "1")  # valid for MuJoCo, not headless
+_REQUEST_VAR = "MAVFUSION_GL"
 
 
 class GLUnavailableError(RuntimeError):
     """No headless OpenGL context can be created; the message names the packages to install."""
 
 
+def _installed(backend: str) -> bool:
+    return backend in _LIBS and ctypes.util.find_library(_LIBS[backend]) is not None
+
+
 def configure_backend() -> str:
-    """Choose ``MUJOCO_GL`` if unset: egl when libEGL is found, else osmesa when libOSMesa is, else egl."""
-    chosen = os.environ.get("MUJOCO_GL", "").strip().lower()
-    if not chosen:
-        found = [name for name, lib in _LIBS.items() if ctypes.util.find_library(lib)]
-        chosen = found[0] if found else "egl"
-        if "mujoco" not in sys.modules:
-            os.environ["MUJOCO_GL"] = chosen
-    return chosen
+    """The requested GL backend: ``MUJOCO_GL`` if set, else egl when libEGL is found, else osmesa when
+    libOSMesa is, else egl (which ``create_context`` then reports as missing)."""
+    requested = os.environ.get(_REQUEST_VAR) or os.environ.get("MUJOCO_GL", "").strip().lower()
+    if not requested:
+        requested = next((b for b in _LIBS if _installed(b)), "egl")
+    if "mujoco" not in sys.modules and not os.environ.get(_REQUEST_VAR):
+        if _installed(requested) or requested in _WINDOWED:
+            os.environ["MUJOCO_GL"] = requested
+        else:
+            os.environ[_REQUEST_VAR] = requested
+            os.environ["MUJOCO_GL"] = "disable"
+    return requested
 
 
 def create_context(width_px: int, height_px: int):
@@ -38,6 +51,8 @@ def create_context(width_px: int, height_px: int):
     backend = configure_backend()
     if backend not in _LIBS:
         raise GLUnavailableError(f"MUJOCO_GL={backend!r} is not a headless backend (use egl or osmesa); {INSTALL_HINT}")
+    if not _installed(backend):
+        raise GLUnavailableError(f"MUJOCO_GL={backend!r}: lib{_LIBS[backend]} is not installed; {INSTALL_HINT}")
     try:
         if backend == "egl":
             from mujoco.egl import GLContext

@@ -1,5 +1,6 @@
 """No GL available: a clear GLUnavailableError naming the packages, not a crash (run in subprocesses)."""
 
+import ctypes.util
 import os
 import subprocess
 import sys
@@ -13,6 +14,7 @@ SCRIPT = textwrap.dedent(
     {patch}
     from sim_world.render import GLUnavailableError
     from sim_world.render.gl import create_context
+    {after}
     try:
         create_context(64, 48)
     except GLUnavailableError as e:
@@ -23,10 +25,11 @@ SCRIPT = textwrap.dedent(
 )
 
 
-def _run(patch: str, mujoco_gl: str) -> subprocess.CompletedProcess:
+def _run(patch: str, mujoco_gl: str, after: str = "") -> subprocess.CompletedProcess:
     env = dict(os.environ, MUJOCO_GL=mujoco_gl)
     env.pop("PYOPENGL_PLATFORM", None)
-    code = SCRIPT.format(patch=patch)
+    env.pop("MAVFUSION_GL", None)
+    code = SCRIPT.format(patch=patch, after=after)
     return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
 
 
@@ -36,6 +39,7 @@ def _run(patch: str, mujoco_gl: str) -> subprocess.CompletedProcess:
         ("sys.modules['mujoco.egl'] = None  # the EGL loader cannot be imported", "egl"),
         ("sys.modules['mujoco.osmesa'] = None  # nor the OSMesa one", "osmesa"),
         ("", "glfw"),  # a windowed backend on a headless machine
+        ("", "nonsense"),  # not a backend at all (MuJoCo's own import would raise on it)
     ],
 )
 def test_missing_gl_gives_the_clear_error(patch, mujoco_gl):
@@ -51,3 +55,11 @@ def test_configure_backend_respects_an_explicit_choice(monkeypatch):
 
     monkeypatch.setenv("MUJOCO_GL", "osmesa")
     assert configure_backend() == "osmesa"
+
+
+@pytest.mark.skipif(ctypes.util.find_library("OSMesa") is not None, reason="libOSMesa is installed here")
+def test_requesting_an_uninstalled_library_gives_the_clear_error_and_mujoco_still_imports():
+    out = _run("", "osmesa", after="import mujoco  # physics users are not broken by the request")
+    assert out.returncode == 3, out.stdout + out.stderr
+    assert "libOSMesa is not installed" in out.stdout and "libosmesa6" in out.stdout
+    assert "Traceback" not in out.stderr
