@@ -124,7 +124,10 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
     )
     stage["scoring_s"] = time.perf_counter() - t
-    extra = {"nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m]}
+    extra = {
+        "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],
+        "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
+    }
     doc = _finish(out_dir, doc, time.perf_counter() - wall0, stage, results, extra)
     return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
 

@@ -4,16 +4,20 @@ estimator and VO settings, the variants to run, and the accuracy gates."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Literal
+
+import yaml
 
 from estimator.config import EkfConfig, load_ekf_config
 from estimator.vo.config import VoConfig
 from evaluation.gates import Gate, load_gates
 from evaluation.metrics import make_windows
-from measurements.config import ConfigError, load
+from measurements.config import ConfigError, load, merge
 from sim_world.sensors.events import GpsOutage, of_type
 from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
 
+TUNING_FILE = Path(__file__).parent / "presets" / "estimator.yaml"
 VARIANTS = ("ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo")
 Variant = Literal["ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo"]
 
@@ -41,7 +45,7 @@ def load_scenario(name_or_file: str, *, seed: int | None = None) -> Scenario:
 
 def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source: str = "") -> Scenario:
     sim = load_sim_spec(data, seed=seed)
-    est = load_ekf_config(data.get("estimator"), "estimator")
+    est = load_ekf_config(merge(estimator_tuning(), data.get("estimator") or {}), "estimator")
     vo = load(VoConfig, data.get("vo"), "vo")
     variants_data = data.get("variants", ["ekf_no_vo", "ekf_ideal_vo"])
     if not isinstance(variants_data, list) or not variants_data:
@@ -61,6 +65,11 @@ def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source:
         if g.window not in windows:
             raise ConfigError(f"gates[{i}].window: {g.window!r} is not allowed; windows: {', '.join(windows)}")
     return Scenario(sim, est, vo, tuple(variants_data), gates, source)
+
+
+def estimator_tuning() -> dict[str, Any]:
+    """The harness's estimator tuning (``scenarios/presets/estimator.yaml``) that scenarios override."""
+    return yaml.safe_load(TUNING_FILE.read_text()) or {}
 
 
 def gps_outages(sim: SimSpec) -> list[tuple[float, float | None]]:

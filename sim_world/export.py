@@ -12,6 +12,7 @@ import shutil
 import sys
 import tempfile
 from collections.abc import Iterator
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +46,7 @@ def write_dataset(sim: Simulation, root: Path, *, images: bool = False, progress
         root,
         sim.sensors.ground_truth,
         {
+            "controller_tracking": {k: round(float(v), 6) for k, v in asdict(sim.flight.tracking).items()},
             "sensor_type": "ground_truth",
             "frame": "world ENU, take-off origin; body FRD",
             "T_BS": identity,
