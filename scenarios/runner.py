@@ -189,6 +189,10 @@ def _finish(out_dir: Path, doc: dict, wall_s: float, stage: dict[str, float], re
     doc["stages_s"] = {k: round(v, 2) for k, v in stage.items()}
     for name, r in results.items():
         doc["variants"][name]["counters"] = r.counters
+        # Thread CPU time: the variants share the interpreter (and the GIL) with the VO threads, so wall-clock
+        # per-sample figures include waiting; CPU time is the cost.
+        cpu = r.timing.get("cpu_us_per_imu_mean")
+        doc["variants"][name]["timing"]["ekf_cpu_us_per_imu_mean"] = round(cpu, 1) if cpu else None
     write_metrics_json(out_dir / "metrics.json", doc)
     return doc
 
