@@ -34,7 +34,7 @@ class VoConfig:
     min_texture_grey: float = field(default=3.0, metadata=_r(0.0, None))
     # pose tracking (Eq. 8-14)
     sigma_px: float = field(default=0.2, metadata=_r(1e-3, None))  # reprojection 1-sigma (KLT accuracy)
-    huber_k: float = field(default=2.45, metadata=_r(0.1, None))  # on the whitened residual norm
+    huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     reprojection_weight: float = field(default=0.5, metadata=_r(0.0, 1.0))  # Eq. 8 w, in [0, 1)
     lm_iterations: int = field(default=10, metadata=_r(1, 100))
     min_variance_factor: float = field(default=1.0, metadata=_r(0.0, None))  # floor of the a-posteriori factor

@@ -1,8 +1,8 @@
 """LongRangeStereoVO on synthetic image sequences: accuracy, long-range vs static baseline, loss, input errors.
 
 Measured on these sequences (no prior), translation error as % of the per-frame translation: low altitude
-0.8 % (long-range config) / 0.6 % (static), rotation ~0.006 deg; high altitude 2.6 % (long-range) against
-5.5 % (static baseline only). NEES 0.4-1.0: conservative on these clean images (variance factor >= 1).
+0.7 % (long-range config) / 0.6 % (static), rotation ~0.006 deg; high altitude 2.5 % (long-range) against
+5.1 % (static baseline only). NEES 0.4-0.8: conservative on these clean images (variance factor >= 1).
 """
 
 import dataclasses
