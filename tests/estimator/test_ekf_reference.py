@@ -1,0 +1,73 @@
+"""The EKF's numbers are frozen: the estimate on bench-like streams equals a stored run of the reference code.
+
+``data/ekf_reference.npz`` was written by the dense-covariance implementation (commit f4359f5, before the
+block-sparse propagation). Regenerate only for an intended change of results:
+``python tests/estimator/test_ekf_reference.py``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from estimator.bench import matching_config
+from estimator.pipeline import run_estimator
+from estimator.synthetic import SyntheticConfig, generate
+
+_DATA = Path(__file__).parent / "data" / "ekf_reference.npz"
+_EVERY = 10  # stored track rows: every 10th IMU sample (and the last)
+
+# The harness's rates (IMU 100 Hz, GPS 4 Hz + 0.1 s, baro 7 Hz, VO 10 Hz on time) and the old stress rates
+# (IMU 200 Hz, GPS 5 Hz + 0.1 s, baro 20 Hz, VO 10 Hz + 0.05 s, i.e. delayed VO replays), the latter also
+# with the barometer-bias state and the pseudo-absolute VO mode.
+_HARNESS = dict(imu_rate_hz=100.0, gps_rate_hz=4.0, gps_latency_s=0.1, baro_rate_hz=7.0, vo_latency_s=0.0)
+CASES = {
+    "harness": (dict(duration_s=40.0, seed=1, **_HARNESS), {}),
+    "stress": (dict(duration_s=20.0, seed=2), {}),
+    "stress_baro_bias_pseudo": (
+        dict(duration_s=20.0, seed=3, baro_drift_m_sqrt_s=0.05, gps_outage_s=(10.0, 16.0)),
+        {"baro": {"bias_state": True}, "vo": {"vo_mode": "pseudo_absolute", "pseudo_absolute_until_s": 12.0}},
+    ),
+}
+
+
+def run_case(name: str) -> dict[str, np.ndarray]:
+    """The arrays compared for one case: track rows, P diagonal, final P and the update records' NIS."""
+    sc_kwargs, overrides = CASES[name]
+    sc = SyntheticConfig(**sc_kwargs)
+    cfg = matching_config(sc)
+    for section, values in overrides.items():
+        cfg = dataclasses.replace(cfg, **{section: dataclasses.replace(getattr(cfg, section), **values)})
+    res = run_estimator(generate(sc).records, cfg)
+    tr = res.track
+    rows = np.unique(np.r_[np.arange(0, tr.t_s.size, _EVERY), tr.t_s.size - 1])
+    track = np.hstack([tr.t_s[:, None], tr.p_nb_m, tr.R_nb.reshape(-1, 9), tr.v_n_m_s, tr.b_g_rad_s, tr.b_a_m_s2])
+    nis = np.array([[u.t_s, float(u.accepted), u.nis] for u in res.updates])
+    return {f"{name}_track": track[rows], f"{name}_P_diag": res.P_diag[rows], f"{name}_nis": nis}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_estimate_equals_stored_reference(name: str) -> None:
+    ref = np.load(_DATA)
+    got = run_case(name)
+    for key in got:
+        assert got[key].shape == ref[key].shape, key
+    # states (m, rad, m/s) to 1e-9 absolute; variances and NIS to 1e-9 relative
+    np.testing.assert_allclose(got[f"{name}_track"], ref[f"{name}_track"], rtol=0.0, atol=1e-9)
+    np.testing.assert_allclose(got[f"{name}_P_diag"], ref[f"{name}_P_diag"], rtol=1e-9, atol=1e-20)
+    np.testing.assert_allclose(got[f"{name}_nis"], ref[f"{name}_nis"], rtol=1e-9, atol=1e-12, equal_nan=True)
+
+
+def main() -> None:
+    arrays: dict[str, np.ndarray] = {}
+    for name in sorted(CASES):
+        arrays |= run_case(name)
+    np.savez_compressed(_DATA, **arrays)
+    print(f"wrote {_DATA}: " + ", ".join(f"{k} {v.shape}" for k, v in arrays.items()))
+
+
+if __name__ == "__main__":
+    main()
