@@ -7,6 +7,9 @@ Deviations from the printed equations (DESIGN.md §5):
 - Gravity sign: g_n = (0, 0, +g) in NED and the accelerometer measures f_b = a_b - R^T g_n (Eq. 15 has the
   opposite sign), so v_b' contains + R^T g_n.
 - The attitude block of J_S uses exp(-[w dt]x) instead of its first-order form I - [w dt]x (Eq. 25).
+
+The 3x3 arithmetic runs on python floats (``estimator.rotation``): one step is a few hundred float operations,
+where numpy would spend more time in per-call overhead than in arithmetic.
 """
 
 from __future__ import annotations
@@ -15,8 +18,46 @@ import math
 
 import numpy as np
 
-from estimator.rotation import exp_so3
+from estimator.rotation import Mat3, Vec3, exp_rows, matmul, matvec, matvec_t
 from estimator.state import IDX, NavState
+
+
+def _step(
+    x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None
+) -> tuple[NavState, Mat3, Mat3, Vec3, Vec3]:
+    """Eq. 18 as corrected above; returns (state, E = exp([w dt]x), R_nb, v_b, w) with the last four as floats."""
+    w_arr = gyro_b - x.b_g
+    wx, wy, wz = w = w_arr.tolist()
+    fx, fy, fz = (accel_b - x.b_a).tolist()
+    R: Mat3 = tuple(x.R_nb.ravel().tolist())
+    v: Vec3 = tuple(x.v_b.tolist())
+    px, py, pz = x.p_n.tolist()
+    gx, gy, gz = g_n.tolist()
+    h = 0.5 * dt
+    E_half = exp_rows(wx * h, wy * h, wz * h)
+    E = matmul(E_half, E_half)
+    R_new = matmul(R, E)
+    ax, ay, az = matvec(matmul(R, E_half), fx, fy, fz)
+    ax, ay, az = ax + gx, ay + gy, az + gz  # a_n
+    vx, vy, vz = matvec(R, *v)  # v_n
+    p_new = (px + (vx + ax * h) * dt, py + (vy + ay * h) * dt, pz + (vz + az * h) * dt)
+    v_b_new = matvec_t(R_new, vx + ax * dt, vy + ay * dt, vz + az * dt)  # R_new^T (v_n + a_n dt)
+    x_new = NavState(
+        x.t_s + dt if t_new is None else t_new,
+        np.array(p_new),
+        np.array(R_new).reshape(3, 3),
+        np.array(v_b_new),
+        x.b_g,
+        x.b_a,
+        x.p_l,
+        x.R_l,
+        x.t_clone_s,
+        w_arr,
+        x.T_vo,
+        x.gps,
+        x.b_baro_m,
+    )
+    return x_new, E, R, v, tuple(w)
 
 
 def integrate(
@@ -26,42 +67,16 @@ def integrate(
 
     Returns (state, exp([w dt]x)).
     """
-    w = gyro_b - x.b_g
-    f = accel_b - x.b_a
-    h = 0.5 * dt
-    wx, wy, wz = w.tolist()
-    E_half = exp_so3(wx * h, wy * h, wz * h)
-    E = E_half @ E_half
-    R = x.R_nb
-    R_new = R @ E
-    a_n = (R @ E_half) @ f + g_n
-    v_n = R @ x.v_b
-    p_new = x.p_n + (v_n + a_n * h) * dt
-    v_b_new = (v_n + a_n * dt) @ R_new  # R_new^T (v_n + a_n dt)
-    x_new = NavState(
-        x.t_s + dt if t_new is None else t_new,
-        p_new,
-        R_new,
-        v_b_new,
-        x.b_g,
-        x.b_a,
-        x.p_l,
-        x.R_l,
-        x.t_clone_s,
-        w,
-        x.T_vo,
-        x.gps,
-        x.b_baro_m,
-    )
-    return x_new, E
+    x_new, E, *_ = _step(x, gyro_b, accel_b, dt, g_n, t_new)
+    return x_new, np.array(E).reshape(3, 3)
 
 
 class ErrorJacobians:
-    """Preallocated J_S (21x21, Eq. 22, 25, 27) and L = J_W sqrt(Q) (21x12, Eq. 24, 25, 28).
+    """Preallocated J_S (IDX.dim square, Eq. 22, 25, 27) and L = J_W sqrt(Q) (IDX.dim x 13, Eq. 24, 25, 28).
 
-    ``fill`` writes only the entries that change, so that Eq. 29 becomes P' = J P J^T + L L^T. With
-    Q(k) = diag(sigma^2) / dt (continuous densities sampled at dt), L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma.
-    The skew-symmetric blocks are written as 18 (J) and 6 (L) scattered entries in one assignment each.
+    Only the entries that change are written (one scatter each into J and L), so that Eq. 29 becomes
+    P' = J P J^T + L L^T. With Q(k) = diag(sigma^2) / dt (continuous densities sampled at dt),
+    L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma.
     """
 
     def __init__(
@@ -80,32 +95,64 @@ class ErrorJacobians:
         )
         self._L_cols = np.arange(13)
         self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
-        # off-diagonal entries (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v]
+
+        def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray) -> np.ndarray:
+            return (rows.start + r) * IDX.dim + cols.start + c
+
+        # full blocks J[p, theta], J[p, v], J[theta, theta] (row-major), then the off-diagonal entries
+        # (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v]
+        full_r, full_c = np.repeat(d, 3), np.tile(d, 3)
         off_r, off_c = np.array([0, 0, 1, 1, 2, 2]), np.array([1, 2, 0, 2, 0, 1])
-        v0 = IDX.v.start
-        rows = np.concatenate([v0 + off_r] * 3)
-        cols = np.concatenate([IDX.bg.start + off_c, IDX.theta.start + off_c, IDX.v.start + off_c])
-        self._skew_J = rows * IDX.dim + cols  # flat indices (ndarray.put is the cheapest scatter)
-        self._skew_L = (v0 + off_r) * 13 + off_c
+        self._idx_J = np.concatenate(
+            [
+                flat(IDX.p, IDX.theta, full_r, full_c),
+                flat(IDX.p, IDX.v, full_r, full_c),
+                flat(IDX.theta, IDX.theta, full_r, full_c),
+                flat(IDX.v, IDX.bg, off_r, off_c),
+                flat(IDX.v, IDX.theta, off_r, off_c),
+                flat(IDX.v, IDX.v, off_r, off_c),
+            ]
+        )
+        self._idx_L = (IDX.v.start + off_r) * 13 + off_c
 
     def fill(
         self, R_nb: np.ndarray, v_b: np.ndarray, w_b: np.ndarray, E: np.ndarray, dt: float, g_n: np.ndarray
     ) -> None:
         """Jacobians at the start of a step (R_nb, v_b), rate ``w_b`` over it and ``E = exp([w_b dt]x)``."""
-        J = self.J
+        self._write(tuple(R_nb.ravel().tolist()), v_b.tolist(), w_b.tolist(), tuple(E.ravel().tolist()), dt, g_n)
+
+    def propagate(
+        self, x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None
+    ) -> NavState:
+        """``integrate`` and ``fill`` in one pass (sharing the float intermediates); returns the new state."""
+        x_new, E, R, v, w = _step(x, gyro_b, accel_b, dt, g_n, t_new)
+        self._write(R, v, w, E, dt, g_n)
+        return x_new
+
+    def _write(self, R: Mat3, v: Vec3, w: Vec3, E: Mat3, dt: float, g_n: np.ndarray) -> None:
         if abs(dt - self._dt) > 1e-12 * dt:
             self._fill_constant(dt)
-        vx, vy, vz = (v_b * dt).tolist()
-        gx, gy, gz = (g_n @ R_nb * dt).tolist()  # R^T g dt
-        wx, wy, wz = (w_b * dt).tolist()
-        S = np.array([[0.0, -vz, vy], [vz, 0.0, -vx], [-vy, vx, 0.0]])  # [v_b]x dt
-        J[IDX.p, IDX.theta] = -(R_nb @ S)  # -R [v_b]x dt
-        J[IDX.p, IDX.v] = R_nb * dt
-        J[IDX.theta, IDX.theta] = E.T  # exp(-[w dt]x) ~= I - [w]x dt
-        # J[v, bg] = -[v_b]x dt, J[v, theta] = [R^T g]x dt, J[v, v] = I - [w]x dt (off-diagonal entries)
-        J.put(self._skew_J, (vz, -vy, -vz, vx, vy, -vx, -gz, gy, gz, -gx, -gy, gx, wz, -wy, -wz, wx, wy, -wx))
+        vx, vy, vz = v[0] * dt, v[1] * dt, v[2] * dt
+        gx, gy, gz = matvec_t(R, *g_n.tolist())  # R^T g
+        gx, gy, gz = gx * dt, gy * dt, gz * dt
+        wx, wy, wz = w[0] * dt, w[1] * dt, w[2] * dt
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
+        # fmt: off
+        self.J.put(self._idx_J, (
+            # J[p, theta] = -R [v_b]x dt
+            r2 * vy - r1 * vz, r0 * vz - r2 * vx, r1 * vx - r0 * vy,
+            r5 * vy - r4 * vz, r3 * vz - r5 * vx, r4 * vx - r3 * vy,
+            r8 * vy - r7 * vz, r6 * vz - r8 * vx, r7 * vx - r6 * vy,
+            # J[p, v] = R dt
+            r0 * dt, r1 * dt, r2 * dt, r3 * dt, r4 * dt, r5 * dt, r6 * dt, r7 * dt, r8 * dt,
+            # J[theta, theta] = E^T = exp(-[w dt]x) ~= I - [w]x dt
+            E[0], E[3], E[6], E[1], E[4], E[7], E[2], E[5], E[8],
+            # J[v, bg] = -[v_b]x dt, J[v, theta] = [R^T g]x dt, J[v, v] = I - [w]x dt (off-diagonal entries)
+            vz, -vy, -vz, vx, vy, -vx, -gz, gy, gz, -gx, -gy, gx, wz, -wy, -wz, wx, wy, -wx,
+        ))
+        # fmt: on
         c = -self._sigma_g * self._rdt / dt  # L[v, n_g] = -[v_b]x sigma_g sqrt(dt)
-        self.L.put(self._skew_L, (-vz * c, vy * c, vz * c, -vx * c, -vy * c, vx * c))
+        self.L.put(self._idx_L, (-vz * c, vy * c, vz * c, -vx * c, -vy * c, vx * c))
 
     def _fill_constant(self, dt: float) -> None:
         """The diagonal blocks that depend on dt only (written element-wise: this runs on every partial step)."""

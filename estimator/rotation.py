@@ -1,4 +1,9 @@
-"""Rodrigues' formula on python floats: the hot loop's exp (``measurements.so3.exp`` everywhere else)."""
+"""Rodrigues' formula and 3x3 products on python floats: the hot loop's rotation maths.
+
+Matrices are row-major 9-tuples (``M[3 * i + j]``). On 3-vectors and 3x3 matrices numpy's per-call overhead
+is several times the arithmetic, so the propagation step does its small products here (``measurements.so3``
+everywhere else).
+"""
 
 from __future__ import annotations
 
@@ -6,9 +11,12 @@ import math
 
 import numpy as np
 
+Mat3 = tuple[float, float, float, float, float, float, float, float, float]
+Vec3 = tuple[float, float, float]
 
-def exp_so3(wx: float, wy: float, wz: float) -> np.ndarray:
-    """exp([w]x) for the rotation vector (wx, wy, wz), about 4x faster than ``so3.exp`` on small arrays."""
+
+def exp_rows(wx: float, wy: float, wz: float) -> Mat3:
+    """exp([w]x) for the rotation vector (wx, wy, wz), row-major."""
     th2 = wx * wx + wy * wy + wz * wz
     if th2 < 1e-12:
         a = 1.0 - th2 / 6.0
@@ -18,15 +26,51 @@ def exp_so3(wx: float, wy: float, wz: float) -> np.ndarray:
         a = math.sin(th) / th
         b = (1.0 - math.cos(th)) / th2
     bxy, bxz, byz = b * wx * wy, b * wx * wz, b * wy * wz
-    return np.array(
-        [
-            [1.0 - b * (wy * wy + wz * wz), bxy - a * wz, bxz + a * wy],
-            [bxy + a * wz, 1.0 - b * (wx * wx + wz * wz), byz - a * wx],
-            [bxz - a * wy, byz + a * wx, 1.0 - b * (wx * wx + wy * wy)],
-        ]
+    return (
+        1.0 - b * (wy * wy + wz * wz),
+        bxy - a * wz,
+        bxz + a * wy,
+        bxy + a * wz,
+        1.0 - b * (wx * wx + wz * wz),
+        byz - a * wx,
+        bxz - a * wy,
+        byz + a * wx,
+        1.0 - b * (wx * wx + wy * wy),
     )
+
+
+def exp_so3(wx: float, wy: float, wz: float) -> np.ndarray:
+    """exp([w]x) as a (3, 3) array, about 4x faster than ``so3.exp`` on small arrays."""
+    return np.array(exp_rows(wx, wy, wz)).reshape(3, 3)
 
 
 def exp_vec(w: np.ndarray) -> np.ndarray:
     """exp([w]x) of a (3,) array."""
     return exp_so3(float(w[0]), float(w[1]), float(w[2]))
+
+
+def matmul(A: Mat3, B: Mat3) -> Mat3:
+    """A B."""
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = A
+    b0, b1, b2, b3, b4, b5, b6, b7, b8 = B
+    return (
+        a0 * b0 + a1 * b3 + a2 * b6,
+        a0 * b1 + a1 * b4 + a2 * b7,
+        a0 * b2 + a1 * b5 + a2 * b8,
+        a3 * b0 + a4 * b3 + a5 * b6,
+        a3 * b1 + a4 * b4 + a5 * b7,
+        a3 * b2 + a4 * b5 + a5 * b8,
+        a6 * b0 + a7 * b3 + a8 * b6,
+        a6 * b1 + a7 * b4 + a8 * b7,
+        a6 * b2 + a7 * b5 + a8 * b8,
+    )
+
+
+def matvec(A: Mat3, x: float, y: float, z: float) -> Vec3:
+    """A (x, y, z)."""
+    return (A[0] * x + A[1] * y + A[2] * z, A[3] * x + A[4] * y + A[5] * z, A[6] * x + A[7] * y + A[8] * z)
+
+
+def matvec_t(A: Mat3, x: float, y: float, z: float) -> Vec3:
+    """A^T (x, y, z)."""
+    return (A[0] * x + A[3] * y + A[6] * z, A[1] * x + A[4] * y + A[7] * z, A[2] * x + A[5] * y + A[8] * z)

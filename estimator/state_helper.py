@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from estimator.config import ImuNoiseConfig
-from estimator.propagation import ErrorJacobians, integrate
+from estimator.propagation import ErrorJacobians
 from estimator.state import IDX, NavState, retract
 from measurements import UpdateRecord
 
@@ -60,9 +60,8 @@ class StateHelper:
         t_new: float | None = None,
     ) -> tuple[NavState, np.ndarray]:
         """Nominal step (Eq. 18) and P' = J P J^T + J_W Q J_W^T (Eq. 22-25, 27-29); the clone stays put."""
-        x_new, E = integrate(x, gyro_b, accel_b, dt, self.g_n, t_new)
         jac = self._jac
-        jac.fill(x.R_nb, x.v_b, x_new.omega_b, E, dt, self.g_n)
+        x_new = jac.propagate(x, gyro_b, accel_b, dt, self.g_n, t_new)
         J, L = jac.J, jac.L
         return x_new, J @ P @ J.T + L @ L.T
 
