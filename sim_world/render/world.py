@@ -21,6 +21,7 @@ GROUP_VISIBLE, GROUP_HIDDEN = 1, 3  # objects in the hidden group are culled (no
 _RING_TEXTURE_PX = 2048
 _TILE_PAD_PX = 16  # neighbour texels around each terrain tile's texture (clean filtering down to mip level 4)
 _RING_DROP_M = 1.5  # the ring sits this far below the fine terrain, which covers it where both exist
+_RING_OVERLAP_M = 30.0  # and reaches this far under the terrain's edge, so that no gap opens between them
 
 
 @dataclass
@@ -42,7 +43,7 @@ def _add_hfield(
     spec: mujoco.MjSpec,
     name: str,
     heights_m: np.ndarray,
-    half_m: float,
+    half_m: tuple[float, float],
     centre_m: tuple[float, float, float],
     lo_m: float,
     span_m: float,
@@ -55,7 +56,7 @@ def _add_hfield(
     (``_set_elevations``); the placeholder spans [0, 1] so that what the compiler derives stays right.
     """
     n_rows, n_cols = heights_m.shape
-    hf = spec.add_hfield(name=name, size=[half_m, half_m, span_m, 1.0], nrow=n_rows, ncol=n_cols)
+    hf = spec.add_hfield(name=name, size=[half_m[0], half_m[1], span_m, 1.0], nrow=n_rows, ncol=n_cols)
     hf.userdata = [0.0] * (n_rows * n_cols - 1) + [1.0]
     x, y, z = centre_m
     spec.worldbody.add_geom(
@@ -77,8 +78,8 @@ def _set_elevations(model: mujoco.MjModel, name: str, heights_m: np.ndarray, lo_
     model.hfield_data[adr : adr + n] = ((heights_m - lo_m) / span_m).ravel()
 
 
-def _add_texture(spec: mujoco.MjSpec, name: str, gray_map: np.ndarray, repeat: float, uploads: dict) -> None:
-    """A matte material mapping grey texture ``gray_map`` (map order: row 0 = south) ``repeat`` times.
+def _add_texture(spec: mujoco.MjSpec, name: str, gray_map: np.ndarray, uploads: dict) -> None:
+    """Grey texture ``gray_map`` (map order: row 0 = south).
 
     MuJoCo's classic renderer uploads only RGB(A) textures, three times the memory of grey in the model and
     on the GL side; so the model holds a 4x4 placeholder and the renderer uploads the grey image itself
@@ -87,8 +88,12 @@ def _add_texture(spec: mujoco.MjSpec, name: str, gray_map: np.ndarray, repeat: f
     uploads[name] = np.ascontiguousarray(gray_map[::-1])
     tex = spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, width=4, height=4, nchannel=3)
     tex.data = bytes([128]) * (4 * 4 * 3)
-    mat = spec.add_material(name=name, texrepeat=[repeat, repeat], specular=0.0, shininess=0.0, reflectance=0.0)
-    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = name
+
+
+def _add_material(spec: mujoco.MjSpec, name: str, texture: str, repeat_xy: tuple[float, float]) -> None:
+    """Matte material mapping ``texture`` repeat_xy times over a plane or hfield."""
+    mat = spec.add_material(name=name, texrepeat=list(repeat_xy), specular=0.0, shininess=0.0, reflectance=0.0)
+    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture
 
 
 def _add_terrain_tiles(
@@ -119,23 +124,46 @@ def _add_terrain_tiles(
             block = H[i * k : (i + 1) * k + 1, j * k : (j + 1) * k + 1]
             centre = (-size_m / 2 + (j + 0.5) * tile_m, -size_m / 2 + (i + 0.5) * tile_m)
             crop = padded[i * T : (i + 1) * T + 2 * pad, j * T : (j + 1) * T + 2 * pad]
-            _add_texture(spec, name, crop, T / (T + 2 * pad), uploads)
-            _add_hfield(spec, name, block, tile_m / 2, (*centre, 0.0), lo, span)
+            _add_texture(spec, name, crop, uploads)
+            _add_material(spec, name, name, (T / (T + 2 * pad),) * 2)
+            _add_hfield(spec, name, block, (tile_m / 2, tile_m / 2), (*centre, 0.0), lo, span)
             z_mid = 0.5 * (float(block.min()) + float(block.max()))
             radius = float(np.hypot(tile_m / np.sqrt(2.0), 0.5 * (block.max() - block.min())))
             out.append((name, np.array([*centre, z_mid]), radius, block, lo, span))
     return out
 
 
-def _ring_heights(terrain: Terrain) -> np.ndarray:
-    """Ring grid with samples well inside the fine square pushed down, so only its outside shows."""
+def _add_ring(spec: mujoco.MjSpec, terrain: Terrain, texture: np.ndarray, uploads: dict) -> list[tuple]:
+    """The horizon: four coarse hfield strips around the terrain square out to ring_size_m (at the spacing of
+    ``Terrain.ring_heights_m``, sampled from the same height function), slightly under the terrain's edge.
+
+    Strips, not one ring hfield under the terrain: that one would be rasterised again under every terrain
+    pixel (about 15% of the render time). Returns (name, heights, lo, span) per strip.
+    """
     c = terrain.config
-    H = terrain.ring_heights_m.copy()
-    g = np.linspace(-c.ring_size_m / 2, c.ring_size_m / 2, c.ring_samples)
-    step = g[1] - g[0]
-    inside = np.abs(g) < c.size_m / 2 - step
-    H[np.ix_(inside, inside)] = terrain.min_height_m - 30.0
-    return H
+    R, h = c.ring_size_m / 2, c.size_m / 2 - _RING_OVERLAP_M
+    step = c.ring_size_m / (c.ring_samples - 1)
+    band = np.linspace(h, R, max(2, int(np.ceil((R - h) / step)) + 1))
+    full = np.linspace(-R, R, c.ring_samples)
+    mid = np.linspace(-h, h, max(2, int(np.ceil(2 * h / step)) + 1))
+    strips = {
+        "ring_n": (full, band),
+        "ring_s": (full, -band[::-1]),
+        "ring_e": (band, mid),
+        "ring_w": (-band[::-1], mid),
+    }
+    _add_texture(spec, "ring", cv2.resize(texture, (_RING_TEXTURE_PX,) * 2, interpolation=cv2.INTER_AREA), uploads)
+    out = []
+    for name, (xs, ys) in strips.items():
+        X, Y = np.meshgrid(xs, ys)
+        H = terrain.continuous_height_m(X, Y)
+        lo, span = float(H.min()), max(float(H.max() - H.min()), 1e-3)
+        half = ((xs[-1] - xs[0]) / 2, (ys[-1] - ys[0]) / 2)
+        _add_material(spec, name, "ring", (2 * half[0] / c.size_m, 2 * half[1] / c.size_m))
+        centre = ((xs[0] + xs[-1]) / 2, (ys[0] + ys[-1]) / 2, -_RING_DROP_M)
+        _add_hfield(spec, name, H, half, centre, lo, span)
+        out.append((name, H, lo, span))
+    return out
 
 
 def build_world(cfg: RenderWorldConfig, cam: CameraConfig, terrain: Terrain) -> RenderWorld:
@@ -154,13 +182,7 @@ def build_world(cfg: RenderWorldConfig, cam: CameraConfig, terrain: Terrain) -> 
     look = build_look(cfg, c.size_m)
     uploads: dict[str, np.ndarray] = {}
     tiles = _add_terrain_tiles(spec, terrain, look.texture, cfg.terrain_tiles, uploads)
-    if cfg.ring and c.ring_size_m > c.size_m:
-        small = cv2.resize(look.texture, (_RING_TEXTURE_PX, _RING_TEXTURE_PX), interpolation=cv2.INTER_AREA)
-        _add_texture(spec, "ring", small, c.ring_size_m / c.size_m, uploads)
-        ring = _ring_heights(terrain)
-        lo, span = float(ring.min()), max(float(ring.max() - ring.min()), 1e-3)
-        _add_hfield(spec, "ring", ring, c.ring_size_m / 2, (0.0, 0.0, -_RING_DROP_M), lo, span)
-        tiles.append(("ring", None, None, ring, lo, span))
+    ring = _add_ring(spec, terrain, look.texture, uploads) if cfg.ring and c.ring_size_m > c.size_m else []
 
     az, el = np.deg2rad(cfg.sun_azimuth_deg), np.deg2rad(cfg.sun_elevation_deg)
     sun_dir = -np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
@@ -204,9 +226,9 @@ def build_world(cfg: RenderWorldConfig, cam: CameraConfig, terrain: Terrain) -> 
     fovy_deg = float(np.rad2deg(2.0 * np.arctan(cam.height_px / (2.0 * cam.fx_px))))
     body.add_camera(name="stereo", fovy=fovy_deg, ipd=cam.baseline_m)
     model = spec.compile()
-    for name, _, _, heights, lo, span in tiles:
+    for name, heights, lo, span in [(t[0], *t[3:]) for t in tiles] + ring:
         _set_elevations(model, name, heights, lo, span)
-    tiles = [t[:3] for t in tiles if t[1] is not None]
+    tiles = [t[:3] for t in tiles]  # (name, centre, radius) for culling
     data = mujoco.MjData(model)
     ids = [model.geom(name).id for name, _, _ in tiles] + [model.geom(m.name).id for m in meshes]
     return RenderWorld(
