@@ -41,6 +41,10 @@ class EstimatorResult:
 class _TrackLog:
     """Collects the newest state after every IMU sample."""
 
+    # flat indices into P: its diagonal (order of IDX), then the position block row by row
+    _p = np.arange(IDX.p.start, IDX.p.stop)
+    _P_TAKE = np.concatenate([np.arange(IDX.dim) * (IDX.dim + 1), (_p[:, None] * IDX.dim + _p).ravel()])
+
     def __init__(self) -> None:
         self.t: list[float] = []
         self.p: list[np.ndarray] = []
@@ -48,12 +52,11 @@ class _TrackLog:
         self.v_b: list[np.ndarray] = []
         self.bg: list[np.ndarray] = []
         self.ba: list[np.ndarray] = []
-        self.Pp: list[np.ndarray] = []
-        self.Pd: list[np.ndarray] = []
+        self.P: list[np.ndarray] = []  # P.take(_P_TAKE) per sample
 
     def add(self, ekf: Ekf) -> None:
         """Log the newest state if it is newer than the last one logged (a rejected sample adds nothing)."""
-        x, P = ekf.state, ekf.covariance
+        x = ekf.state
         if self.t and x.t_s <= self.t[-1]:
             return
         self.t.append(x.t_s)
@@ -62,8 +65,7 @@ class _TrackLog:
         self.v_b.append(x.v_b)
         self.bg.append(x.b_g)
         self.ba.append(x.b_a)
-        self.Pp.append(P[IDX.p, IDX.p].copy())
-        self.Pd.append(P.diagonal().copy())
+        self.P.append(ekf.covariance.take(self._P_TAKE))
 
     def track(self) -> tuple[EstimateTrack, np.ndarray]:
         if not self.t:
@@ -71,10 +73,10 @@ class _TrackLog:
             return EstimateTrack(np.zeros(0), z3, z33, z3, z33, z3, z3), np.zeros((0, IDX.dim))
         R = np.array(self.R)
         v_n = np.einsum("nij,nj->ni", R, np.array(self.v_b))
-        track = EstimateTrack(
-            np.array(self.t), np.array(self.p), R, v_n, np.array(self.Pp), np.array(self.bg), np.array(self.ba)
-        )
-        return track, np.array(self.Pd)
+        P = np.array(self.P)
+        P_p = P[:, IDX.dim :].reshape(-1, 3, 3)
+        track = EstimateTrack(np.array(self.t), np.array(self.p), R, v_n, P_p, np.array(self.bg), np.array(self.ba))
+        return track, P[:, : IDX.dim].copy()
 
 
 def run_estimator(
@@ -93,9 +95,10 @@ def run_estimator(
     ``timing`` (µs unless named _ms): ``imu_us_median`` (propagation of one sample),
     ``us_per_imu_median`` / ``us_per_imu_mean`` (all EKF work incl. updates and re-integration per IMU
     sample, median over 1 s windows / overall), ``<sensor>_update_us_median`` (one record incl. its
-    re-integration), ``vo_ms_per_frame_median`` (odometry.process), ``wall_s``; ``cpu_us_per_imu_mean``:
-    this thread's CPU time for the whole run (EKF and bookkeeping, odometry excluded) per IMU sample, which
-    does not count time spent waiting for a core on a loaded machine.
+    re-integration), ``vo_ms_per_frame_median`` (odometry.process), ``wall_s``; ``cpu_us_per_imu_mean`` /
+    ``cpu_us_per_imu_median``: this thread's CPU time (EKF and bookkeeping, odometry excluded) per IMU sample
+    over the whole run / median over 1 s windows of data time (work is counted in the window where its record
+    arrives), which does not count time spent waiting for a core on a loaded machine.
     """
     ekf = Ekf(config)
     log = _TrackLog()
@@ -103,11 +106,17 @@ def run_estimator(
     t_imu: list[float] = []
     t_other: list[tuple[float, float]] = []  # (data time, seconds) of non-IMU EKF work
     prev_frame_t: float | None = None
-    clock = time.perf_counter
-    wall0, cpu0 = clock(), time.thread_time()
+    clock, cpu_clock = time.perf_counter, time.thread_time
+    cpu_marks: list[tuple[int, float]] = []  # (IMU samples before, thread CPU less odometry) per data second
+    cpu_vo, t_start, t_next = 0.0, 0.0, -math.inf
+    wall0, cpu0 = clock(), cpu_clock()
     for rec in tqdm(records, disable=not progress, unit="rec", mininterval=1.0):
         t0 = clock()
         if isinstance(rec, ImuSample):
+            if rec.t_s >= t_next:  # the first sample of a new data second closes the CPU window before it
+                cpu_marks.append((len(t_imu), cpu_clock() - cpu_vo))
+                t_start = t_start if t_imu else rec.t_s
+                t_next = t_start + math.floor(rec.t_s - t_start) + 1.0
             ekf.process_imu(rec)
             cost["imu"].append(clock() - t0)
             t_imu.append(rec.t_s)
@@ -125,8 +134,9 @@ def run_estimator(
                 ekf.count("frame_nan" if not math.isfinite(rec.t_s) else "frame_out_of_order")
                 continue
             prior = ekf.predict_relative_pose(prev_frame_t, rec.t_s) if prev_frame_t is not None else None
-            t_vo = clock()
+            t_vo, c_vo = clock(), cpu_clock()
             meas = odometry.process(rec, prior)
+            cpu_vo += cpu_clock() - c_vo
             cost["frame"].append(clock() - t_vo)
             t0 += clock() - t_vo  # EKF time only
             if meas is not None:
@@ -142,14 +152,17 @@ def run_estimator(
         cost[sensor].append(dt)
         t_other.append((getattr(rec, "t_s", np.nan) if not isinstance(rec, RelativePose) else rec.t_to_s, dt))
     ekf.flush()
-    cpu_s = time.thread_time() - cpu0
+    cpu_marks.append((len(t_imu), cpu_clock() - cpu_vo))
+    cpu_s = cpu_clock() - cpu0
     ekf.counters["covariance_repairs"] = ekf.helper.repairs
     track, P_diag = log.track()
     updates = sorted(ekf.updates, key=lambda u: u.t_s)
     timing = _timing(cost, t_imu, t_other, clock() - wall0)
     timing["cpu_s"] = cpu_s
     if t_imu:
-        timing["cpu_us_per_imu_mean"] = (cpu_s - sum(cost["frame"])) / len(t_imu) * 1e6
+        timing["cpu_us_per_imu_mean"] = (cpu_s - cpu_vo) / len(t_imu) * 1e6
+        n, c = np.diff(np.array(cpu_marks), axis=0).T
+        timing["cpu_us_per_imu_median"] = float(np.median(c[n > 0] / n[n > 0]) * 1e6)
     return EstimatorResult(track, updates, dict(sorted(ekf.counters.items())), timing, ekf.nav_origin, P_diag)
 
 

@@ -13,22 +13,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from estimator.bench import matching_config
+from estimator.bench import RATES, matching_config
 from estimator.pipeline import run_estimator
 from estimator.synthetic import SyntheticConfig, generate
 
 _DATA = Path(__file__).parent / "data" / "ekf_reference.npz"
 _EVERY = 10  # stored track rows: every 10th IMU sample (and the last)
 
-# The harness's rates (IMU 100 Hz, GPS 4 Hz + 0.1 s, baro 7 Hz, VO 10 Hz on time) and the old stress rates
-# (IMU 200 Hz, GPS 5 Hz + 0.1 s, baro 20 Hz, VO 10 Hz + 0.05 s, i.e. delayed VO replays), the latter also
-# with the barometer-bias state and the pseudo-absolute VO mode.
-_HARNESS = dict(imu_rate_hz=100.0, gps_rate_hz=4.0, gps_latency_s=0.1, baro_rate_hz=7.0, vo_latency_s=0.0)
+# The bench's rate sets (harness: VO on time; stress: delayed VO replays), the latter also with the
+# barometer-bias state, a GPS outage and the pseudo-absolute VO mode.
 CASES = {
-    "harness": (dict(duration_s=40.0, seed=1, **_HARNESS), {}),
-    "stress": (dict(duration_s=20.0, seed=2), {}),
+    "harness": (dict(duration_s=40.0, seed=1, **RATES["harness"]), {}),
+    "stress": (dict(duration_s=20.0, seed=2, **RATES["stress"]), {}),
     "stress_baro_bias_pseudo": (
-        dict(duration_s=20.0, seed=3, baro_drift_m_sqrt_s=0.05, gps_outage_s=(10.0, 16.0)),
+        dict(duration_s=20.0, seed=3, baro_drift_m_sqrt_s=0.05, gps_outage_s=(10.0, 16.0), **RATES["stress"]),
         {"baro": {"bias_state": True}, "vo": {"vo_mode": "pseudo_absolute", "pseudo_absolute_until_s": 12.0}},
     ),
 }
