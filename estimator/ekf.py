@@ -34,6 +34,8 @@ from measurements import BaroSample, GpsFix, ImuSample, RelativePose, UpdateReco
 _SYMMETRISE_EVERY = 100  # IMU steps between explicit symmetrisations of P during pure propagation
 _TRIM_EVERY = 16  # IMU steps between ring-buffer trims (the buffer holds buffer_s plus at most this many)
 _KIND_ORDER = {"gps": 0, "baro": 1, "vo": 2, "clone": 3}  # same-time events: absolute first, clone last
+_I3 = np.eye(3)
+_ORTHONORMAL_TOL = 1e-6 + 1e-5 * _I3  # np.allclose(R^T R, I, atol=1e-6)
 
 
 @dataclass(slots=True)
@@ -440,13 +442,28 @@ class Ekf:
 
 
 def _relative_pose_problem(t_from: float, t_to: float, R: np.ndarray, p: np.ndarray, cov: np.ndarray) -> str | None:
-    """Why a relative-pose record is unusable, or None."""
-    if R.shape != (3, 3) or p.shape != (3,) or cov.shape != (6, 6) or not _finite(t_from, t_to, R, p, cov):
+    """Why a relative-pose record is unusable, or None.
+
+    The tests are those of ``np.allclose`` (|a - b| <= atol + rtol |b|, rtol 1e-5), written out because this
+    runs at the VO rate: rotation orthonormal to 1e-6 with det > 0, covariance symmetric and positive definite.
+    """
+    if R.shape != (3, 3) or p.shape != (3,) or cov.shape != (6, 6):
+        return "nan"
+    if not (math.isfinite(t_from) and math.isfinite(t_to) and np.isfinite(R).all() and np.isfinite(p).all()):
+        return "nan"
+    if not np.isfinite(cov).all():
         return "nan"
     if not t_from < t_to:
         return "bad_interval"
-    if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) <= 0:
+    (r0, r1, r2), (r3, r4, r5), (r6, r7, r8) = R.tolist()
+    det = r0 * (r4 * r8 - r5 * r7) - r1 * (r3 * r8 - r5 * r6) + r2 * (r3 * r7 - r4 * r6)
+    if not ((np.abs(R.T @ R - _I3) <= _ORTHONORMAL_TOL).all() and det > 0):
         return "bad_rotation"
-    if not np.allclose(cov, cov.T, atol=1e-12 + 1e-9 * np.abs(cov).max()) or np.linalg.eigvalsh(cov)[0] <= 0:
+    abs_cov = np.abs(cov)
+    if not (np.abs(cov - cov.T) <= (1e-12 + 1e-9 * abs_cov.max()) + 1e-5 * abs_cov.T).all():
+        return "bad_cov"
+    try:
+        np.linalg.cholesky(cov)  # succeeds exactly when the smallest eigenvalue is positive
+    except np.linalg.LinAlgError:
         return "bad_cov"
     return None
