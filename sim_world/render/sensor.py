@@ -55,7 +55,8 @@ class SkyFill:
     def fill(self, images: tuple[np.ndarray, ...], R_wc: np.ndarray) -> tuple[np.ndarray, ...]:
         """Replace empty (0) pixels of uint8 images of one orientation by the sky."""
         sky = self.sky_dn(R_wc)
-        return tuple(np.where(img == 0, sky, img) for img in images)
+        # Drawn pixels are > 0, empty ones 0: max(img, sky where empty) fills the sky in three cheap passes.
+        return tuple(cv2.max(img, cv2.bitwise_and(sky, cv2.compare(img, 0, cv2.CMP_EQ))) for img in images)
 
 
 _IRWIN_HALL_STD = float(np.sqrt(4 * (256**2 - 1) / 12.0))
