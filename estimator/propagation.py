@@ -21,6 +21,8 @@ import numpy as np
 from estimator.rotation import Mat3, Vec3, exp_rows, matmul, matvec, matvec_t
 from estimator.state import IDX, NavState
 
+_L_NG = slice(0, 3)  # columns of L for the gyro noise n_g (W of Eq. 23: n_g, n_a, r_g, r_a, baro random walk)
+
 
 def _step(
     x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None
@@ -74,16 +76,19 @@ def integrate(
 class ErrorJacobians:
     """Preallocated J_S (IDX.dim square, Eq. 22, 25, 27) and L = J_W sqrt(Q) (IDX.dim x 13, Eq. 24, 25, 28).
 
-    Only the entries that change are written (one scatter each into J and L), so that Eq. 29 becomes
-    P' = J P J^T + L L^T. With Q(k) = diag(sigma^2) / dt (continuous densities sampled at dt),
-    L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma.
+    J and L are views of one buffer ``JL = [J L]``, so the entries that change are written in one scatter;
+    Eq. 29 becomes P' = J P J^T + L L^T = JL diag(P, I) JL^T. With Q(k) = diag(sigma^2) / dt (continuous
+    densities sampled at dt), L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma.
     """
 
     def __init__(
         self, sigma_g: float, sigma_a: float, sigma_bg: float, sigma_ba: float, sigma_baro_rw: float = 0.0
     ) -> None:
-        self.J = np.eye(IDX.dim)
-        self.L = np.zeros((IDX.dim, 13))  # W of Eq. 23, plus the optional baro-bias random walk
+        n_w = 13  # W of Eq. 23, plus the optional baro-bias random walk
+        self.JL = np.zeros((IDX.dim, IDX.dim + n_w))
+        self.J = self.JL[:, : IDX.dim]
+        self.L = self.JL[:, IDX.dim :]
+        self.J[...] = np.eye(IDX.dim)
         self._sigma_g = sigma_g
         self._dt = -1.0
         self._rdt = 0.0
@@ -93,17 +98,17 @@ class ErrorJacobians:
         self._L_rows = np.concatenate(
             [IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d, [IDX.b_baro.start]]
         )
-        self._L_cols = np.arange(13)
+        self._L_cols = np.arange(n_w)
         self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
 
-        def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray) -> np.ndarray:
-            return (rows.start + r) * IDX.dim + cols.start + c
+        def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
+            return (rows.start + r) * (IDX.dim + n_w) + col0 + cols.start + c
 
         # full blocks J[p, theta], J[p, v], J[theta, theta] (row-major), then the off-diagonal entries
-        # (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v]
+        # (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v], L[v, n_g]
         full_r, full_c = np.repeat(d, 3), np.tile(d, 3)
         off_r, off_c = np.array([0, 0, 1, 1, 2, 2]), np.array([1, 2, 0, 2, 0, 1])
-        self._idx_J = np.concatenate(
+        self._idx = np.concatenate(
             [
                 flat(IDX.p, IDX.theta, full_r, full_c),
                 flat(IDX.p, IDX.v, full_r, full_c),
@@ -111,9 +116,9 @@ class ErrorJacobians:
                 flat(IDX.v, IDX.bg, off_r, off_c),
                 flat(IDX.v, IDX.theta, off_r, off_c),
                 flat(IDX.v, IDX.v, off_r, off_c),
+                flat(IDX.v, _L_NG, off_r, off_c, IDX.dim),
             ]
         )
-        self._idx_L = (IDX.v.start + off_r) * 13 + off_c
 
     def fill(
         self, R_nb: np.ndarray, v_b: np.ndarray, w_b: np.ndarray, E: np.ndarray, dt: float, g_n: np.ndarray
@@ -137,8 +142,10 @@ class ErrorJacobians:
         gx, gy, gz = gx * dt, gy * dt, gz * dt
         wx, wy, wz = w[0] * dt, w[1] * dt, w[2] * dt
         r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
+        c = -self._sigma_g * self._rdt / dt  # L[v, n_g] = -[v_b]x sigma_g sqrt(dt)
         # fmt: off
-        self.J.put(self._idx_J, (
+        values = (
+
             # J[p, theta] = -R [v_b]x dt
             r2 * vy - r1 * vz, r0 * vz - r2 * vx, r1 * vx - r0 * vy,
             r5 * vy - r4 * vz, r3 * vz - r5 * vx, r4 * vx - r3 * vy,
@@ -149,10 +156,10 @@ class ErrorJacobians:
             E[0], E[3], E[6], E[1], E[4], E[7], E[2], E[5], E[8],
             # J[v, bg] = -[v_b]x dt, J[v, theta] = [R^T g]x dt, J[v, v] = I - [w]x dt (off-diagonal entries)
             vz, -vy, -vz, vx, vy, -vx, -gz, gy, gz, -gx, -gy, gx, wz, -wy, -wz, wx, wy, -wx,
-        ))
+            -vz * c, vy * c, vz * c, -vx * c, -vy * c, vx * c,
+        )
         # fmt: on
-        c = -self._sigma_g * self._rdt / dt  # L[v, n_g] = -[v_b]x sigma_g sqrt(dt)
-        self.L.put(self._idx_L, (-vz * c, vy * c, vz * c, -vx * c, -vy * c, vx * c))
+        self.JL.put(self._idx, np.fromiter(values, float, len(values)))
 
     def _fill_constant(self, dt: float) -> None:
         """The diagonal blocks that depend on dt only (written element-wise: this runs on every partial step)."""
