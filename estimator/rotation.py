@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from measurements import so3
+
 Mat3 = tuple[float, float, float, float, float, float, float, float, float]
 Vec3 = tuple[float, float, float]
 
@@ -74,3 +76,44 @@ def matvec(A: Mat3, x: float, y: float, z: float) -> Vec3:
 def matvec_t(A: Mat3, x: float, y: float, z: float) -> Vec3:
     """A^T (x, y, z)."""
     return (A[0] * x + A[3] * y + A[6] * z, A[1] * x + A[4] * y + A[7] * z, A[2] * x + A[5] * y + A[8] * z)
+
+
+def log_vec(R: np.ndarray) -> np.ndarray:
+    """Rotation vector of R: ``so3.log`` on floats (it handles the rotations within 1e-5 rad of pi)."""
+    r0, r1, r2, r3, r4, r5, r6, r7, r8 = R.ravel().tolist()
+    cos_t = min(1.0, max(-1.0, (r0 + r4 + r8 - 1.0) * 0.5))
+    if cos_t < -1.0 + 1e-10:
+        return so3.log(R)
+    wx, wy, wz = r7 - r5, r2 - r6, r3 - r1
+    if cos_t > 1.0 - 1e-10:
+        c = 0.5
+    else:
+        theta = math.acos(cos_t)
+        c = theta / (2.0 * math.sin(theta))
+    return np.array((c * wx, c * wy, c * wz))
+
+
+def right_jacobian_inv(phi: np.ndarray) -> np.ndarray:
+    """J_r(phi)^-1 of SO(3) (``so3.right_jacobian_inv`` on floats): I + [phi]x / 2 + c [phi]x^2."""
+    x, y, z = phi.tolist()
+    th2 = x * x + y * y + z * z
+    if th2 < 1e-12:
+        c = 1.0 / 12.0
+    else:
+        th = math.sqrt(th2)
+        c = 1.0 / th2 - (1.0 + math.cos(th)) / (2.0 * th * math.sin(th))
+    hx, hy, hz = 0.5 * x, 0.5 * y, 0.5 * z
+    cxy, cxz, cyz = c * (x * y), c * (x * z), c * (y * z)
+    return np.array(
+        (
+            1.0 - c * (y * y + z * z),
+            cxy - hz,
+            cxz + hy,
+            cxy + hz,
+            1.0 - c * (x * x + z * z),
+            cyz - hx,
+            cxz - hy,
+            cyz + hx,
+            1.0 - c * (x * x + y * y),
+        )
+    ).reshape(3, 3)

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from estimator.rotation import log_vec, right_jacobian_inv
 from estimator.state import IDX, NavState
 from estimator.state_helper import MeasurementModel, StateHelper
-from measurements import UpdateRecord, so3
+from measurements import UpdateRecord
 
 
 def chain_pose(
@@ -29,10 +30,10 @@ def vo_pseudo_absolute_model(
     x: NavState, p_vo: np.ndarray, R_vo: np.ndarray, cov_n: np.ndarray, t_s: float, gate: float
 ) -> MeasurementModel:
     """Absolute pose residual and Jacobian (position rows, rotation rows)."""
-    r_theta = so3.log(x.R_nb.T @ R_vo)
+    r_theta = log_vec(x.R_nb.T @ R_vo)
     H = np.zeros((6, IDX.dim))
     H[0:3, IDX.p] = np.eye(3)
-    H[3:6, IDX.theta] = so3.right_jacobian_inv(-r_theta)
+    H[3:6, IDX.theta] = right_jacobian_inv(-r_theta)
     return MeasurementModel("vo", t_s, np.concatenate([p_vo - x.p_n, r_theta]), H, cov_n, gate)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from estimator.rotation import log_vec, right_jacobian_inv
 from estimator.state import IDX, NavState
 from estimator.state_helper import MeasurementModel, StateHelper
 from measurements import UpdateRecord, so3
@@ -28,12 +29,15 @@ def predict_relative(x: NavState) -> tuple[np.ndarray, np.ndarray]:
 
 def vo_relative_jacobian(x: NavState, r_theta: np.ndarray) -> np.ndarray:
     """H (6 x IDX.dim) of Eq. 32-34 (translation rows, rotation rows), exact at the rotation residual ``r_theta``."""
-    dR, dp = predict_relative(x)
+    return _jacobian(x, *predict_relative(x), r_theta)
+
+
+def _jacobian(x: NavState, dR: np.ndarray, dp: np.ndarray, r_theta: np.ndarray) -> np.ndarray:
     H = np.zeros((6, IDX.dim))
     H[0:3, IDX.p] = x.R_l.T
     H[0:3, IDX.p_l] = -x.R_l.T
     H[0:3, IDX.theta_l] = so3.skew(dp)
-    Jinv = so3.right_jacobian_inv(-r_theta)
+    Jinv = right_jacobian_inv(-r_theta)
     H[3:6, IDX.theta] = Jinv
     H[3:6, IDX.theta_l] = -Jinv @ dR.T
     return H
@@ -44,9 +48,9 @@ def vo_relative_model(
 ) -> MeasurementModel:
     """Residual of Eq. 35 and H of Eq. 34 for a body-frame relative pose with covariance (trans, rot)."""
     dR, dp = predict_relative(x)
-    r_theta = so3.log(dR.T @ R_b0b1)
+    r_theta = log_vec(dR.T @ R_b0b1)
     r = np.concatenate([p_b0b1 - dp, r_theta])
-    return MeasurementModel("vo", t_s, r, vo_relative_jacobian(x, r_theta), cov_b, gate)
+    return MeasurementModel("vo", t_s, r, _jacobian(x, dR, dp, r_theta), cov_b, gate)
 
 
 def update_vo_relative(

@@ -1,0 +1,61 @@
+"""The hot loop's float rotation maths equals ``measurements.so3``; the fused propagation step equals its parts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from estimator import rotation
+from estimator.propagation import ErrorJacobians, integrate
+from estimator.state import IDX, NavState
+from measurements import so3
+
+G_N = np.array([0.0, 0.0, 9.80665])
+ANGLES = [0.0, 1e-9, 1e-6, 1e-3, 0.3, 2.0, np.pi - 1e-3, np.pi - 1e-7]
+
+
+def _phis(seed: int = 0) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    out = []
+    for angle in ANGLES:
+        for _ in range(5):
+            axis = rng.normal(size=3)
+            out.append(angle * axis / np.linalg.norm(axis))
+    return out
+
+
+def test_exp_log_right_jacobian_inv_match_so3() -> None:
+    for phi in _phis():
+        R = so3.exp(phi)
+        np.testing.assert_allclose(rotation.exp_vec(phi), R, atol=1e-15)
+        np.testing.assert_allclose(rotation.log_vec(R), so3.log(R), atol=1e-12)  # near pi: so3.log itself
+        np.testing.assert_allclose(rotation.right_jacobian_inv(phi), so3.right_jacobian_inv(phi), atol=1e-12)
+
+
+def test_float_products_match_numpy() -> None:
+    rng = np.random.default_rng(1)
+    A, B, v = rng.normal(size=(3, 3)), rng.normal(size=(3, 3)), rng.normal(size=3)
+    a, b = tuple(A.ravel()), tuple(B.ravel())
+    np.testing.assert_allclose(np.reshape(rotation.matmul(a, b), (3, 3)), A @ B, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(rotation.matvec(a, *v), A @ v, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(rotation.matvec_t(a, *v), A.T @ v, rtol=1e-15, atol=1e-15)
+
+
+@pytest.mark.parametrize("dt", [0.01, 0.005, 0.0123])
+def test_fused_step_equals_integrate_and_fill(dt: float) -> None:
+    rng = np.random.default_rng(2)
+    R = so3.exp(rng.normal(size=3))
+    x = NavState(1.0, *rng.normal(size=(1, 3)), R, rng.normal(size=3), rng.normal(0, 0.01, 3),
+                 rng.normal(0, 0.1, 3), rng.normal(size=3), R.copy(), 0.5, np.zeros(3))  # fmt: skip
+    gyro, accel = rng.normal(0, 0.5, 3), rng.normal(0, 2, 3) + np.array([0.0, 0.0, -9.8])
+    x1, E = integrate(x, gyro, accel, dt, G_N)
+    separate = ErrorJacobians(1e-3, 1e-2, 1e-4, 1e-3, 0.05)
+    separate.fill(x.R_nb, x.v_b, x1.omega_b, E, dt, G_N)
+    fused = ErrorJacobians(1e-3, 1e-2, 1e-4, 1e-3, 0.05)
+    x2 = fused.propagate(x, gyro, accel, dt, G_N, None)
+    for a, b in zip(x1, x2, strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(fused.J, separate.J)
+    np.testing.assert_array_equal(fused.L, separate.L)
+    np.testing.assert_array_equal(fused.JL, np.hstack([fused.J, fused.L]))
+    assert fused.L[IDX.b_baro.start, 12] == pytest.approx(0.05 * np.sqrt(dt))
