@@ -78,6 +78,13 @@ def matvec_t(A: Mat3, x: float, y: float, z: float) -> Vec3:
     return (A[0] * x + A[3] * y + A[6] * z, A[1] * x + A[4] * y + A[7] * z, A[2] * x + A[5] * y + A[8] * z)
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two (3,) arrays (``np.cross`` costs ~10 us on 3-vectors)."""
+    ax, ay, az = a.tolist()
+    bx, by, bz = b.tolist()
+    return np.array((ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx))
+
+
 def log_vec(R: np.ndarray) -> np.ndarray:
     """Rotation vector of R: ``so3.log`` on floats (it handles the rotations within 1e-5 rad of pi)."""
     r0, r1, r2, r3, r4, r5, r6, r7, r8 = R.ravel().tolist()

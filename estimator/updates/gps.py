@@ -14,6 +14,7 @@ import numpy as np
 import pymap3d
 
 from estimator.config import GpsConfig
+from estimator.rotation import cross
 from estimator.state import IDX, GpsRecovery, NavState
 from estimator.state_helper import MeasurementModel, StateHelper
 from measurements import GpsFix, UpdateRecord
@@ -51,7 +52,11 @@ def gps_observation(fix: GpsFix, origin: tuple[float, float, float], sigmas: tup
 def predict_antenna(x: NavState, t_bg_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 39: antenna position p + R t_bg and velocity R (v_b + w x t_bg) in nav."""
     R = x.R_nb
-    return x.p_n + R @ t_bg_m, R @ (x.v_b + np.cross(x.omega_b, t_bg_m))
+    return x.p_n + R @ t_bg_m, R @ _antenna_velocity_b(x, t_bg_m)
+
+
+def _antenna_velocity_b(x: NavState, t_bg_m: np.ndarray) -> np.ndarray:
+    return x.v_b + cross(x.omega_b, t_bg_m)
 
 
 def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float) -> MeasurementModel:
@@ -61,7 +66,7 @@ def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float)
     H = np.zeros((4, IDX.dim))
     H[0:2, IDX.p] = np.eye(3)[_NE]
     H[0:2, IDX.theta] = -(R @ skew(t_bg_m))[_NE]
-    H[2:4, IDX.theta] = -(R @ skew(x.v_b + np.cross(x.omega_b, t_bg_m)))[_NE]
+    H[2:4, IDX.theta] = -(R @ skew(_antenna_velocity_b(x, t_bg_m)))[_NE]
     H[2:4, IDX.v] = R[_NE]
     H[2:4, IDX.bg] = (R @ skew(t_bg_m))[_NE]
     r = np.concatenate([obs.p_ant_n[_NE] - z_p[_NE], obs.v_n[_NE] - z_v[_NE]])

@@ -39,6 +39,7 @@ def test_float_products_match_numpy() -> None:
     np.testing.assert_allclose(np.reshape(rotation.matmul(a, b), (3, 3)), A @ B, rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(rotation.matvec(a, *v), A @ v, rtol=1e-15, atol=1e-15)
     np.testing.assert_allclose(rotation.matvec_t(a, *v), A.T @ v, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(rotation.cross(v, A[0]), np.cross(v, A[0]), rtol=1e-15, atol=1e-15)
 
 
 @pytest.mark.parametrize("dt", [0.01, 0.005, 0.0123])
