@@ -17,7 +17,7 @@ from measurements.config import ConfigError, load, merge
 from sim_world.sensors.events import GpsOutage, of_type
 from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
 
-TUNING_FILE = Path(__file__).parent / "presets" / "estimator.yaml"
+TUNING_FILE = Path(__file__).parent / "presets" / "tuning.yaml"
 VARIANTS = ("ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo")
 Variant = Literal["ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo"]
 
@@ -45,8 +45,9 @@ def load_scenario(name_or_file: str, *, seed: int | None = None) -> Scenario:
 
 def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source: str = "") -> Scenario:
     sim = load_sim_spec(data, seed=seed)
-    est = load_ekf_config(merge(estimator_tuning(), data.get("estimator") or {}), "estimator")
-    vo = load(VoConfig, data.get("vo"), "vo")
+    tuning = harness_tuning()
+    est = load_ekf_config(merge(tuning.get("estimator") or {}, data.get("estimator") or {}), "estimator")
+    vo = load(VoConfig, merge(tuning.get("vo") or {}, data.get("vo") or {}), "vo")
     variants_data = data.get("variants", ["ekf_no_vo", "ekf_ideal_vo"])
     if not isinstance(variants_data, list) or not variants_data:
         raise ConfigError(f"variants: expected a non-empty list; allowed values: {', '.join(VARIANTS)}")
@@ -67,8 +68,9 @@ def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source:
     return Scenario(sim, est, vo, tuple(variants_data), gates, source)
 
 
-def estimator_tuning() -> dict[str, Any]:
-    """The harness's estimator tuning (``scenarios/presets/estimator.yaml``) that scenarios override."""
+def harness_tuning() -> dict[str, Any]:
+    """The harness's tuning (``scenarios/presets/tuning.yaml``: ``estimator`` and ``vo``) that scenarios
+    override."""
     return yaml.safe_load(TUNING_FILE.read_text()) or {}
 
 

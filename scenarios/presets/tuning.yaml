@@ -1,0 +1,26 @@
+# The tuning every scenario starts from: `estimator:` (the EKF) and `vo:` (the stereo VO); a scenario's own
+# `estimator:` and `vo:` blocks override it key by key.
+estimator:
+# As a user tunes an EKF for a real airframe: the IMU noise densities are what the IMU reads in flight on this
+# quadrotor, motor vibration included (measured on gps_outage_500s, seed 7: accelerometer error 0.29 m/s^2 and
+# gyro error 0.0078 rad/s RMS per 100 Hz sample while flying, i.e. 0.029 m/s^2/sqrt(Hz) and 7.8e-4
+# rad/s/sqrt(Hz) as white-noise densities), rounded up; the datasheet densities (80 ug/sqrt(Hz),
+# 0.03 deg/s/sqrt(Hz)) hold only with the motors stopped. Random walks: the MicroStrain's bias stability
+# (sim_world/sensors/presets/imu.yaml), with margin.
+  imu:
+    accelerometer_noise_density: 0.04     # m/s^2/sqrt(Hz)
+    gyroscope_noise_density: 1.0e-3       # rad/s/sqrt(Hz)
+    accelerometer_random_walk: 1.0e-4     # m/s^3/sqrt(Hz)
+    gyroscope_random_walk: 1.0e-5         # rad/s^2/sqrt(Hz)
+  # The barometer-bias state (beyond the paper) stays off, as in the paper. The simulated MS5611 drifts
+  # (Gauss-Markov, 12 Pa ~ 1 m, tau 300 s) and the state models that: with ideal VO it helps (ci_outage,
+  # seed 3, ekf_ideal_vo over the outage: z RMSE 0.88 m without, 0.33 m with; NEES 82 -> 6.6), but with the
+  # real VO the bias absorbs the VO's vertical drift at altitude (ci_high_altitude, ekf: z 0.77 m without,
+  # 1.92 m with). Switch it on with estimator: {baro: {bias_state: true}}.
+  baro: {bias_state: false, bias_random_walk_m_sqrt_s: 0.08, sigma_m: 0.35}
+vo:
+  # Eq. 8's w (weight of the reprojection term against the IMU-integral prior). The VO's estimate is then
+  # fused by the EKF that made the prior, so a heavy prior feeds the EKF's own drift back to it
+  # (ci_high_altitude, seed 3, ekf over the outage: x 7.8, y 4.3 m at w = 0.5; x 0.48, y 1.99 m at w = 0.9;
+  # x 1.39, y 0.70 m at w = 0.99). The prior still guides matching (Sec. 3.5) at any w.
+  reprojection_weight: 0.9
