@@ -46,11 +46,6 @@ def exp_so3(wx: float, wy: float, wz: float) -> np.ndarray:
     return np.array(exp_rows(wx, wy, wz)).reshape(3, 3)
 
 
-def exp_vec(w: np.ndarray) -> np.ndarray:
-    """exp([w]x) of a (3,) array."""
-    return exp_so3(float(w[0]), float(w[1]), float(w[2]))
-
-
 def matmul(A: Mat3, B: Mat3) -> Mat3:
     """A B."""
     a0, a1, a2, a3, a4, a5, a6, a7, a8 = A

@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from estimator.rotation import exp_vec
+from estimator.rotation import exp_so3
 from measurements import so3
 
 
@@ -71,21 +71,21 @@ class NavState(NamedTuple):
 
 def retract(x: NavState, dx: np.ndarray) -> NavState:
     """x [+] dx: additive for vectors, right-multiplied for rotations (Eq. 20); biases absorb their errors."""
-    th, th_l = dx[IDX.theta], dx[IDX.theta_l]
+    d = dx.tolist()
     return NavState(
         x.t_s,
         x.p_n + dx[IDX.p],
-        x.R_nb @ exp_vec(th),
+        x.R_nb @ exp_so3(*d[IDX.theta]),
         x.v_b + dx[IDX.v],
         x.b_g + dx[IDX.bg],
         x.b_a + dx[IDX.ba],
         x.p_l + dx[IDX.p_l],
-        x.R_l @ exp_vec(th_l),
+        x.R_l @ exp_so3(*d[IDX.theta_l]),
         x.t_clone_s,
         x.omega_b - dx[IDX.bg],  # the last rate, re-corrected with the new gyro bias
         x.T_vo,
         x.gps,
-        x.b_baro_m + float(dx[IDX.b_baro.start]),
+        x.b_baro_m + d[IDX.b_baro.start],
     )
 
 

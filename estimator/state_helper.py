@@ -81,7 +81,7 @@ class StateHelper:
         except np.linalg.LinAlgError:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "singular", r, S, float("nan"), m.gate)
         nis = float(r @ S_inv @ r)
-        if not (nis >= 0.0 and (S.diagonal() > 0.0).all()):  # S = H P H^T + R must be positive definite
+        if not (nis >= 0.0 and min(S.diagonal().tolist()) > 0.0):  # S = H P H^T + R must be positive definite
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "singular", r, S, nis, m.gate)
         if not nis <= m.gate:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "chi2", r, S, nis, m.gate)

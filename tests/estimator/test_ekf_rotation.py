@@ -27,7 +27,7 @@ def _phis(seed: int = 0) -> list[np.ndarray]:
 def test_exp_log_right_jacobian_inv_match_so3() -> None:
     for phi in _phis():
         R = so3.exp(phi)
-        np.testing.assert_allclose(rotation.exp_vec(phi), R, atol=1e-15)
+        np.testing.assert_allclose(rotation.exp_so3(*phi), R, atol=1e-15)
         np.testing.assert_allclose(rotation.log_vec(R), so3.log(R), atol=1e-12)  # near pi: so3.log itself
         np.testing.assert_allclose(rotation.right_jacobian_inv(phi), so3.right_jacobian_inv(phi), atol=1e-12)
 
