@@ -13,7 +13,7 @@ from tqdm import tqdm
 from estimator.config import EkfConfig
 from estimator.ekf import Ekf
 from estimator.odometry import FrameOdometry
-from estimator.state import IDX
+from estimator.state import IDX, NavState
 from measurements import (
     BaroSample,
     EstimateTrack,
@@ -46,36 +46,28 @@ class _TrackLog:
     _P_TAKE = np.concatenate([np.arange(IDX.dim) * (IDX.dim + 1), (_p[:, None] * IDX.dim + _p).ravel()])
 
     def __init__(self) -> None:
-        self.t: list[float] = []
-        self.p: list[np.ndarray] = []
-        self.R: list[np.ndarray] = []
-        self.v_b: list[np.ndarray] = []
-        self.bg: list[np.ndarray] = []
-        self.ba: list[np.ndarray] = []
+        self.x: list[NavState] = []
         self.P: list[np.ndarray] = []  # P.take(_P_TAKE) per sample
 
     def add(self, ekf: Ekf) -> None:
         """Log the newest state if it is newer than the last one logged (a rejected sample adds nothing)."""
         x = ekf.state
-        if self.t and x.t_s <= self.t[-1]:
+        if self.x and x.t_s <= self.x[-1].t_s:
             return
-        self.t.append(x.t_s)
-        self.p.append(x.p_n)
-        self.R.append(x.R_nb)
-        self.v_b.append(x.v_b)
-        self.bg.append(x.b_g)
-        self.ba.append(x.b_a)
+        self.x.append(x)
         self.P.append(ekf.covariance.take(self._P_TAKE))
 
     def track(self) -> tuple[EstimateTrack, np.ndarray]:
-        if not self.t:
+        if not self.x:
             z3, z33 = np.zeros((0, 3)), np.zeros((0, 3, 3))
             return EstimateTrack(np.zeros(0), z3, z33, z3, z33, z3, z3), np.zeros((0, IDX.dim))
-        R = np.array(self.R)
-        v_n = np.einsum("nij,nj->ni", R, np.array(self.v_b))
+        xs = self.x
+        R = np.array([x.R_nb for x in xs])
+        v_n = np.einsum("nij,nj->ni", R, np.array([x.v_b for x in xs]))
         P = np.array(self.P)
         P_p = P[:, IDX.dim :].reshape(-1, 3, 3)
-        track = EstimateTrack(np.array(self.t), np.array(self.p), R, v_n, P_p, np.array(self.bg), np.array(self.ba))
+        t, p = np.array([x.t_s for x in xs]), np.array([x.p_n for x in xs])
+        track = EstimateTrack(t, p, R, v_n, P_p, np.array([x.b_g for x in xs]), np.array([x.b_a for x in xs]))
         return track, P[:, : IDX.dim].copy()
 
 

@@ -39,7 +39,7 @@ def _step(
     E_half = exp_rows(wx * h, wy * h, wz * h)
     E = matmul(E_half, E_half)
     R_new = matmul(R, E)
-    ax, ay, az = matvec(matmul(R, E_half), fx, fy, fz)
+    ax, ay, az = matvec(R, *matvec(E_half, fx, fy, fz))
     ax, ay, az = ax + gx, ay + gy, az + gz  # a_n
     vx, vy, vz = matvec(R, *v)  # v_n
     p_new = (px + (vx + ax * h) * dt, py + (vy + ay * h) * dt, pz + (vz + az * h) * dt)

@@ -60,3 +60,43 @@ def test_fused_step_equals_integrate_and_fill(dt: float) -> None:
     np.testing.assert_array_equal(fused.L, separate.L)
     np.testing.assert_array_equal(fused.JL, np.hstack([fused.J, fused.L]))
     assert fused.L[IDX.b_baro.start, 12] == pytest.approx(0.05 * np.sqrt(dt))
+
+
+def _reference_step(x: NavState, gyro: np.ndarray, accel: np.ndarray, dt: float) -> tuple[NavState, np.ndarray]:
+    """The numpy implementation the float kernels replaced (Eq. 18 as corrected, Eq. 22/25): state and J_S."""
+    w, f, h = gyro - x.b_g, accel - x.b_a, 0.5 * dt
+    E_half = so3.exp(w * h)
+    E = E_half @ E_half
+    R = x.R_nb
+    a_n = (R @ E_half) @ f + G_N
+    v_n = R @ x.v_b
+    x1 = x._replace(t_s=x.t_s + dt, p_n=x.p_n + (v_n + a_n * h) * dt, R_nb=R @ E, omega_b=w)
+    x1 = x1._replace(v_b=(v_n + a_n * dt) @ x1.R_nb)
+    J = np.eye(IDX.dim)
+    J[IDX.p, IDX.theta] = -R @ so3.skew(x.v_b) * dt
+    J[IDX.p, IDX.v] = R * dt
+    J[IDX.theta, IDX.theta] = E.T
+    J[IDX.theta, IDX.bg] = -np.eye(3) * dt
+    J[IDX.v, IDX.theta] = so3.skew(R.T @ G_N) * dt
+    J[IDX.v, IDX.v] = np.eye(3) - so3.skew(w) * dt
+    J[IDX.v, IDX.bg] = -so3.skew(x.v_b) * dt
+    J[IDX.v, IDX.ba] = -np.eye(3) * dt
+    return x1, J
+
+
+def test_float_step_matches_numpy_reference_to_rounding() -> None:
+    """Per step the float kernels agree with the numpy formulas to a few ulp (they only sum in another order)."""
+    rng = np.random.default_rng(3)
+    jac = ErrorJacobians(1e-3, 1e-2, 1e-4, 1e-3)
+    for _ in range(200):
+        R = so3.exp(rng.normal(size=3))
+        x = NavState(1.0, rng.normal(0, 100, 3), R, rng.normal(0, 5, 3), rng.normal(0, 0.01, 3),
+                     rng.normal(0, 0.1, 3), rng.normal(size=3), R, 0.5, np.zeros(3))  # fmt: skip
+        gyro, accel = rng.normal(0, 0.5, 3), rng.normal(0, 2, 3) + np.array([0.0, 0.0, -9.8])
+        dt = float(rng.uniform(0.002, 0.02))
+        want, J_want = _reference_step(x, gyro, accel, dt)
+        got = jac.propagate(x, gyro, accel, dt, G_N, None)
+        for name in ("p_n", "R_nb", "v_b", "omega_b"):
+            a, b = getattr(got, name), getattr(want, name)
+            np.testing.assert_allclose(a, b, rtol=0, atol=4e-16 * max(1.0, np.abs(b).max()), err_msg=name)
+        np.testing.assert_allclose(jac.J, J_want, rtol=0, atol=1e-15)
