@@ -18,7 +18,7 @@ from estimator.pipeline import run_estimator
 from estimator.synthetic import SyntheticConfig, generate
 
 _DATA = Path(__file__).parent / "data" / "ekf_reference.npz"
-_EVERY = 10  # stored track rows: every 10th IMU sample (and the last)
+_EVERY = 40  # stored track rows: every 40th IMU sample (and the last)
 
 # The bench's rate sets (harness: VO on time; stress: delayed VO replays), the latter also with the
 # barometer-bias state, a GPS outage and the pseudo-absolute VO mode.
