@@ -191,8 +191,9 @@ def _finish(out_dir: Path, doc: dict, wall_s: float, stage: dict[str, float], re
         doc["variants"][name]["counters"] = r.counters
         # Thread CPU time: the variants share the interpreter (and the GIL) with the VO threads, so wall-clock
         # per-sample figures include waiting; CPU time is the cost.
-        cpu = r.timing.get("cpu_us_per_imu_mean")
-        doc["variants"][name]["timing"]["ekf_cpu_us_per_imu_mean"] = round(cpu, 1) if cpu else None
+        for key in ("cpu_us_per_imu_mean", "cpu_us_per_imu_median"):
+            cpu = r.timing.get(key)
+            doc["variants"][name]["timing"][f"ekf_{key}"] = round(cpu, 1) if cpu else None
     write_metrics_json(out_dir / "metrics.json", doc)
     return doc
 
