@@ -85,7 +85,10 @@ def frame_stream_from_truth(
     v = np.column_stack([np.interp(t, gt.t_s, gt.v_w_m_s[:, i]) for i in range(3)])
     w = np.column_stack([np.interp(t, gt.t_s, gt.omega_b_rad_s[:, i]) for i in range(3)])
     R = Slerp(gt.t_s, Rotation.from_matrix(gt.R_wb))(t).as_matrix()
-    frames = stream_frames(spec.world.render, spec.camera, spec.world.terrain, spec.seed, t, p, R, v, w)
+    cache = str(Path(spec.world.render.cache_dir or ".cache/render") / "frames") if spec.images == "cache" else None
+    frames = stream_frames(
+        spec.world.render, spec.camera, spec.world.terrain, spec.seed, t, p, R, v, w, clean_cache_dir=cache
+    )
     return iter(tqdm(frames, total=len(t), desc="render+VO", unit="frame", disable=not progress, mininterval=1.0))
 
 

@@ -24,7 +24,7 @@ class RenderWorkerError(RuntimeError):
     """The render worker failed; the message carries its traceback."""
 
 
-def _worker(world_cfg, cam_cfg, terrain_cfg, seed, times_s, p_w, R_wb, v_w, omega_b, out_q, stop) -> None:
+def _worker(world_cfg, cam_cfg, terrain_cfg, seed, times_s, p_w, R_wb, v_w, omega_b, out_q, stop, cache_dir) -> None:
     try:
         from sim_world.render.gl import configure_backend
 
@@ -33,11 +33,19 @@ def _worker(world_cfg, cam_cfg, terrain_cfg, seed, times_s, p_w, R_wb, v_w, omeg
         from sim_world.terrain import Terrain
 
         with StereoRenderer(world_cfg, cam_cfg, Terrain(terrain_cfg), seed) as renderer:
+            cache = None
+            if cache_dir is not None:
+                from sim_world.render.dataset import CleanFrameCache
+
+                cache = CleanFrameCache(renderer, cache_dir)
             for i, t in enumerate(times_s):
                 if stop.is_set():
                     return
-                vel = (v_w[i], omega_b[i]) if v_w is not None else (None, None)
-                f = renderer.render(float(t), p_w[i], R_wb[i], *vel)
+                if cache is not None:
+                    f = cache.frame(float(t), p_w[i], R_wb[i])
+                else:
+                    vel = (v_w[i], omega_b[i]) if v_w is not None else (None, None)
+                    f = renderer.render(float(t), p_w[i], R_wb[i], *vel)
                 while not stop.is_set():
                     try:
                         out_q.put(("frame", i, f.left, f.right), timeout=_POLL_S)
@@ -63,10 +71,14 @@ def stream_frames(
     omega_b_rad_s: np.ndarray | None = None,
     queue_size: int = 8,
     start_method: str = "spawn",
+    clean_cache_dir: str | None = None,
 ) -> Iterator[StereoFrame]:
     """Yield the frames at ``times_s`` for IMU poses (p_w (N, 3), R_wb (N, 3, 3)), rendered by a worker.
 
-    Same bytes as ``StereoRenderer.render`` in-process. At most ``queue_size`` frames wait in memory; closing
+    Same bytes as ``StereoRenderer.render`` in-process. With ``clean_cache_dir`` (and motion blur off) the
+    worker takes noise-free images from a ``CleanFrameCache`` there (rendering only the poses it lacks)
+    and adds this seed's noise, so runs that differ in seed or estimator settings render once.
+    At most ``queue_size`` frames wait in memory; closing
     the generator early stops the worker.
     """
     times_s = np.asarray(times_s, float)
@@ -78,7 +90,22 @@ def stream_frames(
     ctx = mp.get_context(start_method)
     out_q = ctx.Queue(maxsize=queue_size)
     stop = ctx.Event()
-    args = (world_cfg, cam_cfg, terrain_cfg, seed, times_s, p_w, R_wb, v_w_m_s, omega_b_rad_s, out_q, stop)
+    if clean_cache_dir is not None and cam_cfg.blur_exposure_s > 0:
+        raise ValueError("clean_cache_dir: the clean-frame cache cannot hold motion-blurred frames; set blur off")
+    args = (
+        world_cfg,
+        cam_cfg,
+        terrain_cfg,
+        seed,
+        times_s,
+        p_w,
+        R_wb,
+        v_w_m_s,
+        omega_b_rad_s,
+        out_q,
+        stop,
+        clean_cache_dir,
+    )
     proc = ctx.Process(target=_worker, args=args, name="stereo-render", daemon=True)
     proc.start()
     try:

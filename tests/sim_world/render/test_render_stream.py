@@ -80,3 +80,30 @@ def test_clean_cache_reuses_renders_across_seeds(small_renderer, terrain, tmp_pa
     finally:
         small_renderer.seed = seed
     assert len(list(cache.dir.glob("*.png"))) == 1 and c.left.tobytes() != a.left.tobytes()
+
+
+def test_worker_with_clean_cache_gives_the_same_bytes_and_fills_the_cache(terrain, tmp_path):
+    plain = list(stream_frames(WORLD, CameraConfig(), terrain.config, 11, TIMES, P_W, R_WB))
+    cached = [
+        list(stream_frames(WORLD, CameraConfig(), terrain.config, 11, TIMES, P_W, R_WB, clean_cache_dir=str(tmp_path)))
+        for _ in range(2)  # the first run renders and stores, the second reads the cache
+    ]
+    assert len(list(tmp_path.rglob("*.png"))) == len(TIMES)
+    for run in cached:
+        for f, g in zip(run, plain, strict=True):
+            assert f.left.tobytes() == g.left.tobytes() and f.right.tobytes() == g.right.tobytes()
+    with pytest.raises(ValueError, match="motion-blurred"):
+        next(
+            stream_frames(
+                WORLD,
+                CameraConfig(blur_exposure_s=0.01),
+                terrain.config,
+                11,
+                TIMES,
+                P_W,
+                R_WB,
+                np.zeros((3, 3)),
+                np.zeros((3, 3)),
+                clean_cache_dir=str(tmp_path),
+            )
+        )
