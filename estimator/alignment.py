@@ -11,6 +11,8 @@ from estimator.config import InitConfig
 from estimator.state import IDX, GpsRecovery, NavState
 from measurements import so3
 
+_P_NE = slice(IDX.p.start, IDX.p.start + 2)  # north/east position
+
 
 def roll_pitch_from_specific_force(f_b: np.ndarray) -> tuple[float, float]:
     """At rest f_b = -R^T g_n (FRD, NED): roll = atan2(-f_y, -f_z), pitch = atan2(f_x, |f_yz|)."""
@@ -26,10 +28,14 @@ def initial_state(
     h_acc_m: float,
     cfg: InitConfig,
     baro_bias_sigma_m: float = 0.0,
+    gps_bias_sigma_m: float = 0.0,
 ) -> tuple[NavState, np.ndarray]:
     """NavState at rest at ``t_s`` and its covariance P(0) (Eq. 30: the clone is the current pose).
 
-    ``baro_bias_sigma_m`` > 0 switches the optional barometer-bias slot on (zero: inert)."""
+    ``baro_bias_sigma_m`` > 0 switches the optional barometer-bias slot on (zero: inert). ``gps_bias_sigma_m`` > 0
+    switches the GPS-error slot on: the first fix is the nav origin, so with fix = antenna + b + w the position
+    error is -(b + w): b starts at 0 with its stationary variance and covariance -sigma_b^2 with p (north/east),
+    and the horizontal position sigma is at least sigma_b."""
     roll, pitch = roll_pitch_from_specific_force(accel_mean_b)
     yaw = math.radians(cfg.heading_deg + cfg.heading_error_deg)
     R = so3.R_from_euler_zyx(roll, pitch, yaw)
@@ -38,8 +44,11 @@ def initial_state(
     x = NavState(t_s, p, R, np.zeros(3), b_g, np.zeros(3), p.copy(), R.copy(), t_s, np.zeros(3))
     x = x._replace(gps=GpsRecovery(last_accept_t_s=t_s))  # the first fix made the nav origin
     P = np.zeros((IDX.dim, IDX.dim))
-    s_h = max(cfg.sigma_p_m, h_acc_m)
+    s_h = max(cfg.sigma_p_m, h_acc_m, gps_bias_sigma_m)
     P[IDX.p, IDX.p] = np.diag([s_h**2, s_h**2, cfg.sigma_p_m**2])
+    b2 = gps_bias_sigma_m**2 * np.eye(2)
+    P[IDX.b_gps, IDX.b_gps] = b2
+    P[IDX.b_gps, _P_NE] = P[_P_NE, IDX.b_gps] = -b2
     rp, yw = math.radians(cfg.sigma_roll_pitch_deg), math.radians(cfg.sigma_yaw_deg)
     P[IDX.theta, IDX.theta] = R.T @ np.diag([rp**2, rp**2, yw**2]) @ R  # nav-frame sigmas -> body (Remark 1)
     P[IDX.v, IDX.v] = cfg.sigma_v_m_s**2 * np.eye(3)

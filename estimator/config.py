@@ -70,6 +70,14 @@ class GpsConfig:
     recovery_rejections: int = field(default=5, metadata={"range": (0, None)})  # 0: no recovery reset
     recovery_max_h_acc_m: float = field(default=5.0, metadata={"range": _POS})
     recovery_min_outage_s: float = field(default=5.0, metadata={"range": (0.0, None)})
+    # Optional GPS position-error state (beyond the paper, off by default): the receiver's slowly wandering
+    # north/east error as first-order Gauss-Markov, stationary 1-sigma bias_sigma_m [m] per axis, correlation
+    # time bias_tau_s [s]. With it on, a fix's white sigma is sqrt(sigma^2 - bias_sigma_m^2) of its (floored,
+    # health-inflated) reported sigma, but at least bias_white_floor_m [m].
+    bias_state: bool = False
+    bias_sigma_m: float = field(default=1.4, metadata={"range": (1e-3, None)})
+    bias_tau_s: float = field(default=180.0, metadata={"range": (1.0, None)})
+    bias_white_floor_m: float = field(default=0.3, metadata={"range": (1e-3, None)})
 
 
 @dataclass(frozen=True)

@@ -70,10 +70,12 @@ class Ekf:
 
     def __init__(self, config: EkfConfig) -> None:
         self.config = config
-        b = config.baro
+        b, g = config.baro, config.gps
         rw = b.bias_random_walk_m_sqrt_s if b.bias_state else 0.0
-        self.helper = StateHelper(config.imu, config.min_eigenvalue, rw)
+        gps_bias = (g.bias_sigma_m, g.bias_tau_s) if g.bias_state else (0.0, math.inf)
+        self.helper = StateHelper(config.imu, config.min_eigenvalue, rw, *gps_bias)
         self._baro_bias_sigma_m = b.bias_sigma_m if b.bias_state else 0.0
+        self._gps_bias_sigma_m = gps_bias[0]
         self.counters: dict[str, int] = {}
         self.updates: list[UpdateRecord] = []  # final records (committed when their step leaves the buffer)
         self.nav_origin: tuple[float, float, float] | None = None
@@ -116,7 +118,7 @@ class Ekf:
 
     @property
     def covariance(self) -> np.ndarray:
-        """The newest error-state covariance (IDX.dim square: Eq. 26 plus the optional baro-bias slot)."""
+        """The newest error-state covariance (IDX.dim square: Eq. 26 plus the optional baro-bias and GPS slots)."""
         if self._P is None:
             raise RuntimeError("EKF not initialised yet")
         return self._P
@@ -303,7 +305,14 @@ class Ekf:
         gyro = np.mean([a[1] for a in window], axis=0)
         accel = np.mean([a[2] for a in window], axis=0)
         self._x, self._P = alignment.initial_state(
-            t_last, gyro, accel, self._t_bg, self._init_fix.h_acc_m, self.config.init, self._baro_bias_sigma_m
+            t_last,
+            gyro,
+            accel,
+            self._t_bg,
+            self._init_fix.h_acc_m,
+            self.config.init,
+            self._baro_bias_sigma_m,
+            self._gps_bias_sigma_m,
         )
         self._align = []
         if self._baro_align:

@@ -8,6 +8,10 @@ Deviations from the printed equations (DESIGN.md §5):
   opposite sign), so v_b' contains + R^T g_n.
 - The attitude block of J_S uses exp(-[w dt]x) instead of its first-order form I - [w dt]x (Eq. 25).
 
+Beyond the paper, the optional GPS position error b (north/east) is first-order Gauss-Markov,
+db/dt = -b / tau + w: b' = phi b with phi = exp(-dt / tau), and Q_b = sigma^2 (1 - phi^2) keeps its
+stationary variance sigma^2 (phi = 1, Q_b = 0 when the state is off).
+
 The 3x3 arithmetic runs on python floats (``estimator.rotation``): one step is a few hundred float operations,
 where numpy would spend more time in per-call overhead than in arithmetic.
 """
@@ -22,12 +26,21 @@ from estimator.rotation import Mat3, Vec3, exp_rows, matmul, matvec, matvec_t
 from estimator.state import IDX, NavState
 
 _L_NG = slice(0, 3)  # columns of L for the gyro noise n_g (W of Eq. 23: n_g, n_a, r_g, r_a, baro random walk)
+_L_GPS = slice(13, 15)  # columns of L for the GPS-error driving noise (north, east)
+_N_W = 15
 
 
 def _step(
-    x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None
+    x: NavState,
+    gyro_b: np.ndarray,
+    accel_b: np.ndarray,
+    dt: float,
+    g_n: np.ndarray,
+    t_new: float | None,
+    gps_decay: float,
 ) -> tuple[NavState, Mat3, Mat3, Vec3, Vec3]:
-    """Eq. 18 as corrected above; returns (state, E = exp([w dt]x), R_nb, v_b, w) with the last four as floats."""
+    """Eq. 18 as corrected above, GPS error decayed by ``gps_decay`` = exp(-dt / tau); returns
+    (state, E = exp([w dt]x), R_nb, v_b, w) with the last four as floats."""
     w_arr = gyro_b - x.b_g
     wx, wy, wz = w = w_arr.tolist()
     fx, fy, fz = (accel_b - x.b_a).tolist()
@@ -58,47 +71,66 @@ def _step(
         x.T_vo,
         x.gps,
         x.b_baro_m,
+        x.b_gps_m if gps_decay == 1.0 else x.b_gps_m * gps_decay,
     )
     return x_new, E, R, v, tuple(w)
 
 
 def integrate(
-    x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None = None
+    x: NavState,
+    gyro_b: np.ndarray,
+    accel_b: np.ndarray,
+    dt: float,
+    g_n: np.ndarray,
+    t_new: float | None = None,
+    gps_tau_s: float = math.inf,
 ) -> tuple[NavState, np.ndarray]:
     """One IMU step of the nominal state (Eq. 18 as corrected above) to ``t_new`` (default t + dt).
 
-    Returns (state, exp([w dt]x)).
+    ``gps_tau_s``: correlation time of the GPS-error state (inf: constant). Returns (state, exp([w dt]x)).
     """
-    x_new, E, *_ = _step(x, gyro_b, accel_b, dt, g_n, t_new)
+    x_new, E, *_ = _step(x, gyro_b, accel_b, dt, g_n, t_new, math.exp(-dt / gps_tau_s))
     return x_new, np.array(E).reshape(3, 3)
 
 
 class ErrorJacobians:
-    """Preallocated J_S (IDX.dim square, Eq. 22, 25, 27) and L = J_W sqrt(Q) (IDX.dim x 13, Eq. 24, 25, 28).
+    """Preallocated J_S (IDX.dim square, Eq. 22, 25, 27) and L = J_W sqrt(Q) (IDX.dim x 15, Eq. 24, 25, 28).
 
     J and L are views of one buffer ``JL = [J L]``, so the entries that change are written in one scatter;
     Eq. 29 becomes P' = J P J^T + L L^T = JL diag(P, I) JL^T. With Q(k) = diag(sigma^2) / dt (continuous
-    densities sampled at dt), L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma.
+    densities sampled at dt), L = (dS/dW) dt sqrt(Q) = dS/dW sqrt(dt) sigma. The GPS-error block is the exact
+    discrete Gauss-Markov step: J_b = phi I, L_b = sigma_gps sqrt(1 - phi^2) I.
     """
 
     def __init__(
-        self, sigma_g: float, sigma_a: float, sigma_bg: float, sigma_ba: float, sigma_baro_rw: float = 0.0
+        self,
+        sigma_g: float,
+        sigma_a: float,
+        sigma_bg: float,
+        sigma_ba: float,
+        sigma_baro_rw: float = 0.0,
+        sigma_gps_m: float = 0.0,
+        tau_gps_s: float = math.inf,
     ) -> None:
-        n_w = 13  # W of Eq. 23, plus the optional baro-bias random walk
+        n_w = _N_W  # W of Eq. 23, plus the optional baro-bias random walk and GPS-error driving noise
         self.JL = np.zeros((IDX.dim, IDX.dim + n_w))
         self.J = self.JL[:, : IDX.dim]
         self.L = self.JL[:, IDX.dim :]
         self.J[...] = np.eye(IDX.dim)
         self._sigma_g = sigma_g
+        self._sigma_gps, self._tau_gps = sigma_gps_m, tau_gps_s
         self._dt = -1.0
         self._rdt = 0.0
+        self._gps_decay = 1.0
+        self._gps_rows = np.arange(IDX.b_gps.start, IDX.b_gps.stop)
+        self._gps_cols = np.arange(_L_GPS.start, _L_GPS.stop)
         d = np.arange(3)
         self._J_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d])
         self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
         self._L_rows = np.concatenate(
             [IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d, [IDX.b_baro.start]]
         )
-        self._L_cols = np.arange(n_w)
+        self._L_cols = np.arange(_L_GPS.start)  # the diagonal noise columns before the GPS-error block
         self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
 
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
@@ -124,19 +156,23 @@ class ErrorJacobians:
         self, R_nb: np.ndarray, v_b: np.ndarray, w_b: np.ndarray, E: np.ndarray, dt: float, g_n: np.ndarray
     ) -> None:
         """Jacobians at the start of a step (R_nb, v_b), rate ``w_b`` over it and ``E = exp([w_b dt]x)``."""
+        self._ensure_dt(dt)
         self._write(tuple(R_nb.ravel().tolist()), v_b.tolist(), w_b.tolist(), tuple(E.ravel().tolist()), dt, g_n)
 
     def propagate(
         self, x: NavState, gyro_b: np.ndarray, accel_b: np.ndarray, dt: float, g_n: np.ndarray, t_new: float | None
     ) -> NavState:
         """``integrate`` and ``fill`` in one pass (sharing the float intermediates); returns the new state."""
-        x_new, E, R, v, w = _step(x, gyro_b, accel_b, dt, g_n, t_new)
+        self._ensure_dt(dt)
+        x_new, E, R, v, w = _step(x, gyro_b, accel_b, dt, g_n, t_new, self._gps_decay)
         self._write(R, v, w, E, dt, g_n)
         return x_new
 
-    def _write(self, R: Mat3, v: Vec3, w: Vec3, E: Mat3, dt: float, g_n: np.ndarray) -> None:
+    def _ensure_dt(self, dt: float) -> None:
         if abs(dt - self._dt) > 1e-12 * dt:
             self._fill_constant(dt)
+
+    def _write(self, R: Mat3, v: Vec3, w: Vec3, E: Mat3, dt: float, g_n: np.ndarray) -> None:
         vx, vy, vz = v[0] * dt, v[1] * dt, v[2] * dt
         gx, gy, gz = matvec_t(R, *g_n.tolist())  # R^T g
         gx, gy, gz = gx * dt, gy * dt, gz * dt
@@ -167,3 +203,9 @@ class ErrorJacobians:
         self.J[self._J_rows, self._J_cols] = -dt  # J[theta, bg] = J[v, ba] = -I dt
         self.L[self._L_rows, self._L_cols] = self._L_sig * rdt  # n_g, n_a, r_g, r_a blocks
         self._dt, self._rdt = dt, rdt
+        if self._tau_gps == math.inf:  # the GPS-error state is off (or constant): J_b = I, L_b = 0 as allocated
+            return
+        phi = math.exp(-dt / self._tau_gps)
+        self.J[self._gps_rows, self._gps_rows] = phi
+        self.L[self._gps_rows, self._gps_cols] = self._sigma_gps * math.sqrt(1.0 - phi * phi)
+        self._gps_decay = phi

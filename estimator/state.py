@@ -1,7 +1,8 @@
 """The EKF state: nominal values (``NavState``) and the named error-state layout of Eq. 19, 20 and 26.
 
-Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``, plus one optional barometer
-bias slot ``b_baro`` (not in the paper; inert, with zero covariance, unless ``baro.bias_state`` is on).
+Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``, plus two optional slots beyond the
+paper, each inert (zero covariance) unless switched on: the barometer bias ``b_baro`` (``baro.bias_state``)
+and the north/east GPS position error ``b_gps`` (``gps.bias_state``, first-order Gauss-Markov).
 Position ``p`` is the body (IMU) origin in nav (NED), ``dtheta`` the body-frame rotation error with
 R = R_hat exp([dtheta]x) (Eq. 20), ``v_b`` the body-frame velocity (Eq. 19), ``dbg``/``dba`` the bias errors,
 ``p_l``/``dtheta_l`` the cloned delayed pose. Slice through ``IDX`` only, never with raw indices.
@@ -18,7 +19,7 @@ from measurements import so3
 
 
 class _Index:
-    """Named slices of the 21-dim error state (Eq. 26)."""
+    """Named slices of the error state: Eq. 26 (21) plus the optional baro-bias and GPS-error slots."""
 
     __slots__ = ()
     p = slice(0, 3)
@@ -29,10 +30,11 @@ class _Index:
     p_l = slice(15, 18)
     theta_l = slice(18, 21)
     b_baro = slice(21, 22)  # optional barometer height bias (beyond the paper)
+    b_gps = slice(22, 24)  # optional GPS position error, north/east (beyond the paper)
     core = slice(0, 15)  # S of Eq. 19
     clone = slice(15, 21)  # (p_l, dtheta_l)
     pose = np.r_[0:6]  # (p, dtheta): the block that is cloned
-    dim = 22
+    dim = 24
     core_dim = 15
 
 
@@ -63,6 +65,7 @@ class NavState(NamedTuple):
     T_vo: tuple[np.ndarray, np.ndarray] | None = None  # (p_n, R_nb) of the pseudo-absolute VO chain
     gps: GpsRecovery = GpsRecovery()  # GPS recovery policy book-keeping
     b_baro_m: float = 0.0  # barometer height bias estimate (optional state)
+    b_gps_m: np.ndarray = np.zeros(2)  # (2,) GPS position error estimate north/east, m (optional state)
 
     @property
     def v_n(self) -> np.ndarray:
@@ -86,6 +89,7 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
         x.T_vo,
         x.gps,
         x.b_baro_m + d[IDX.b_baro.start],
+        x.b_gps_m + dx[IDX.b_gps],
     )
 
 
@@ -100,4 +104,5 @@ def local(x: NavState, y: NavState) -> np.ndarray:
     dx[IDX.p_l] = y.p_l - x.p_l
     dx[IDX.theta_l] = so3.log(x.R_l.T @ y.R_l)
     dx[IDX.b_baro] = y.b_baro_m - x.b_baro_m
+    dx[IDX.b_gps] = y.b_gps_m - x.b_gps_m
     return dx

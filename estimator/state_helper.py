@@ -7,6 +7,7 @@ positive (semi-)definite (checked after every update; repaired by eigenvalue cli
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -38,7 +39,15 @@ def rejected(sensor: str, t_s: float, reason: str, k: int = 0, gate: float = flo
 class StateHelper:
     """Propagates, updates, clones and resets (x, P); counts covariance repairs in ``repairs``."""
 
-    def __init__(self, imu: ImuNoiseConfig, min_eigenvalue: float, baro_bias_random_walk: float = 0.0) -> None:
+    def __init__(
+        self,
+        imu: ImuNoiseConfig,
+        min_eigenvalue: float,
+        baro_bias_random_walk: float = 0.0,
+        gps_bias_sigma_m: float = 0.0,
+        gps_bias_tau_s: float = math.inf,
+    ) -> None:
+        """``gps_bias_sigma_m``/``gps_bias_tau_s``: the GPS-error state's Gauss-Markov process (0/inf: off)."""
         self.g_n = np.array([0.0, 0.0, imu.gravity_m_s2])
         self._jac = ErrorJacobians(
             imu.gyroscope_noise_density,
@@ -46,6 +55,8 @@ class StateHelper:
             imu.gyroscope_random_walk,
             imu.accelerometer_random_walk,
             baro_bias_random_walk,
+            gps_bias_sigma_m,
+            gps_bias_tau_s,
         )
         self._P_I = np.eye(self._jac.JL.shape[1])  # diag(P, I): the top-left block is overwritten per step
         self._min_eig = min_eigenvalue
@@ -98,13 +109,18 @@ class StateHelper:
         P_new[:, IDX.clone] = P_new[:, IDX.pose]
         return x._replace(p_l=x.p_n.copy(), R_l=x.R_nb.copy(), t_clone_s=x.t_s), P_new
 
-    def reset(self, x_new: NavState, P: np.ndarray, U: np.ndarray, cov: np.ndarray) -> tuple[NavState, np.ndarray]:
+    def reset(
+        self, x_new: NavState, P: np.ndarray, U: np.ndarray, cov: np.ndarray, G: np.ndarray | None = None
+    ) -> tuple[NavState, np.ndarray]:
         """Reset the error-state directions ``U`` (IDX.dim x k, orthonormal columns) to fresh covariance ``cov``.
 
-        P' = A P A^T + U cov U^T with A = I - U U^T: the reset directions lose all correlation and carry
+        The reset error along U is G dx + n, n ~ N(0, cov) (G: k x IDX.dim, default 0): P' = A P A^T +
+        U cov U^T with A = I - U U^T + U G. With G = 0 the reset directions lose all correlation and carry
         ``cov``; everything orthogonal to them is untouched.
         """
         A = _I - U @ U.T
+        if G is not None:
+            A = A + U @ G
         return x_new, self.ensure_spd(A @ P @ A.T + U @ cov @ U.T)
 
     def ensure_spd(self, P: np.ndarray) -> np.ndarray:

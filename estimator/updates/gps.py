@@ -3,11 +3,15 @@ the recovery reset after an outage (beyond the paper).
 
 Deviation from Eq. 40: the velocity row's attitude block is -R [v_b + w x t_bg]x (Eq. 40 drops the lever
 arm term), and its gyro-bias block is R [t_bg]x (Eq. 40 prints [t_ig]x without R; DESIGN.md §5).
+
+Beyond the paper, the optional GPS-error state b (north/east, ``gps.bias_state``) enters the position rows:
+z_p = p + R t_bg + b (Eq. 39 + b, H_b = I). With it off, b and its covariance stay zero and nothing changes.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -35,11 +39,18 @@ class GpsObservation(NamedTuple):
 
 
 def gps_sigmas(fix: GpsFix, cfg: GpsConfig) -> tuple[float, float] | None:
-    """Sec. 4.4 "GPS health": reported accuracies (floored), inflated by good_sats/num_sats; None if unhealthy."""
+    """Sec. 4.4 "GPS health": reported accuracies (floored), inflated by good_sats/num_sats; None if unhealthy.
+
+    With the GPS-error state on, the position sigma is the white part only: sqrt(sigma^2 - bias_sigma_m^2),
+    at least ``bias_white_floor_m`` (the state carries the time-correlated rest).
+    """
     if fix.num_sats < cfg.min_sats:
         return None
     health = max(1.0, cfg.good_sats / max(fix.num_sats, 1))
-    return max(fix.h_acc_m, cfg.sigma_pos_floor_m) * health, max(fix.speed_acc_m_s, cfg.sigma_vel_floor_m_s) * health
+    sigma_p = max(fix.h_acc_m, cfg.sigma_pos_floor_m) * health
+    if cfg.bias_state:
+        sigma_p = math.sqrt(max(sigma_p * sigma_p - cfg.bias_sigma_m**2, cfg.bias_white_floor_m**2))
+    return sigma_p, max(fix.speed_acc_m_s, cfg.sigma_vel_floor_m_s) * health
 
 
 def gps_observation(fix: GpsFix, origin: tuple[float, float, float], sigmas: tuple[float, float], cfg: GpsConfig):
@@ -50,9 +61,11 @@ def gps_observation(fix: GpsFix, origin: tuple[float, float, float], sigmas: tup
 
 
 def predict_antenna(x: NavState, t_bg_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 39: antenna position p + R t_bg and velocity R (v_b + w x t_bg) in nav."""
+    """Eq. 39 (+ b): measured antenna position p + R t_bg + (b_n, b_e, 0) and velocity R (v_b + w x t_bg) in nav."""
     R = x.R_nb
-    return x.p_n + R @ t_bg_m, R @ _antenna_velocity_b(x, t_bg_m)
+    z_p = x.p_n + R @ t_bg_m
+    z_p[_NE] += x.b_gps_m
+    return z_p, R @ _antenna_velocity_b(x, t_bg_m)
 
 
 def _antenna_velocity_b(x: NavState, t_bg_m: np.ndarray) -> np.ndarray:
@@ -60,11 +73,12 @@ def _antenna_velocity_b(x: NavState, t_bg_m: np.ndarray) -> np.ndarray:
 
 
 def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float) -> MeasurementModel:
-    """Residual z - h(x) and H of Eq. 40, rows (p_n, p_e, v_n, v_e)."""
+    """Residual z - h(x) and H of Eq. 40 (plus H_b = I for the GPS-error state), rows (p_n, p_e, v_n, v_e)."""
     R = x.R_nb
     z_p, z_v = predict_antenna(x, t_bg_m)
     H = np.zeros((4, IDX.dim))
     H[0:2, IDX.p] = np.eye(3)[_NE]
+    H[0:2, IDX.b_gps] = np.eye(2)
     H[0:2, IDX.theta] = -(R @ skew(t_bg_m))[_NE]
     H[2:4, IDX.theta] = -(R @ skew(_antenna_velocity_b(x, t_bg_m)))[_NE]
     H[2:4, IDX.v] = R[_NE]
@@ -103,7 +117,9 @@ def reset_to_gps(
     """PX4-style reset: north/east position and velocity taken from the fix, with the fix's covariance.
 
     The reset directions are p_n, p_e and the body-frame velocity directions R^T e_n, R^T e_e; the
-    clone is re-set afterwards (the jump is not a relative motion), so one VO frame is lost.
+    clone is re-set afterwards (the jump is not a relative motion), so one VO frame is lost. The position is
+    the fix minus the GPS-error estimate b, so its new error is -(db + white): covariance P_bb + sigma^2 and
+    correlation -P_b. with everything b is correlated with (zero when the GPS-error state is off).
     """
     R = x.R_nb
     z_p, z_v = predict_antenna(x, t_bg_m)
@@ -115,5 +131,7 @@ def reset_to_gps(
     U[IDX.p, 0:2] = np.eye(3)[:, _NE]
     U[IDX.v, 2:4] = R.T[:, _NE]
     cov = np.diag([obs.sigma_p_m**2] * 2 + [obs.sigma_v_m_s**2] * 2)
-    x_reset, P_reset = helper.reset(x._replace(p_n=p_new, v_b=R.T @ v_n), P, U, cov)
+    G = np.zeros((4, IDX.dim))
+    G[0:2, IDX.b_gps] = -np.eye(2)
+    x_reset, P_reset = helper.reset(x._replace(p_n=p_new, v_b=R.T @ v_n), P, U, cov, G)
     return helper.clone(x_reset, P_reset)

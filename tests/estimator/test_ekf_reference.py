@@ -19,6 +19,7 @@ from estimator.synthetic import SyntheticConfig, generate
 
 _DATA = Path(__file__).parent / "data" / "ekf_reference.npz"
 _EVERY = 40  # stored track rows: every 40th IMU sample (and the last)
+_REFERENCE_DIM = 22  # error-state dimension of the stored run
 
 # The bench's rate sets (harness: VO on time; stress: delayed VO replays), the latter also with the
 # barometer-bias state, a GPS outage and the pseudo-absolute VO mode.
@@ -44,7 +45,8 @@ def run_case(name: str) -> dict[str, np.ndarray]:
     rows = np.unique(np.r_[np.arange(0, tr.t_s.size, _EVERY), tr.t_s.size - 1])
     track = np.hstack([tr.t_s[:, None], tr.p_nb_m, tr.R_nb.reshape(-1, 9), tr.v_n_m_s, tr.b_g_rad_s, tr.b_a_m_s2])
     nis = np.array([[u.t_s, float(u.accepted), u.nis] for u in res.updates])
-    return {f"{name}_track": track[rows], f"{name}_P_diag": res.P_diag[rows], f"{name}_nis": nis}
+    P_diag = res.P_diag[rows, :_REFERENCE_DIM]  # the stored run predates the GPS-error slots (IDX.b_gps)
+    return {f"{name}_track": track[rows], f"{name}_P_diag": P_diag, f"{name}_nis": nis}
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
