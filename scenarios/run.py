@@ -69,17 +69,22 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
 
     from scenarios.runner import RunOptions, run_scenario
+    from sim_world.render.gl import GLUnavailableError
 
-    result = run_scenario(
-        scenario,
-        RunOptions(
-            out_dir=args.out,
-            variants=variants,
-            rerun=args.rerun,
-            progress=not args.no_progress,
-            use_cache=not args.no_cache,
-        ),
-    )
+    try:
+        result = run_scenario(
+            scenario,
+            RunOptions(
+                out_dir=args.out,
+                variants=variants,
+                rerun=args.rerun,
+                progress=not args.no_progress,
+                use_cache=not args.no_cache,
+            ),
+        )
+    except GLUnavailableError as e:  # the renderer's own message names the packages to install
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_USAGE
     print(result.summary)
     return EXIT_OK if result.passed else EXIT_GATE_FAILED
 
