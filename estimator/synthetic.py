@@ -3,7 +3,8 @@
 An analytic smooth trajectory (sums of sinusoids in a warped time that starts at rest) gives exact
 specific force and angular rate in FRD; each sensor adds its own noise from its own seeded stream:
 IMU (Kalibr densities, bias random walk), GPS fixes (geodetic via pymap3d about ``origin``, antenna lever
-arm, latency, optional outage), barometer (ISA pressure) and ideal VO relative poses (camera frame).
+arm, latency, optional outage, optional north/east first-order Gauss-Markov error on top of the white noise,
+as a real receiver's), barometer (ISA pressure) and ideal VO relative poses (camera frame).
 Truth is in a NED frame whose origin is the antenna at t = 0 (the EKF's nav origin up to the first fix's
 noise: see :func:`truth_offset_n`).
 """
@@ -47,7 +48,9 @@ class SyntheticConfig:
     accel_bias_sigma_m_s2: float = 0.03
     gps_rate_hz: float = 5.0
     gps_latency_s: float = 0.1
-    gps_h_acc_m: float = 1.0
+    gps_h_acc_m: float = 1.0  # white horizontal sigma per axis; reported: hypot(gps_h_acc_m, gps_markov_sigma_m)
+    gps_markov_sigma_m: float = 0.0  # stationary sigma of the north/east Gauss-Markov error (0: none)
+    gps_markov_tau_s: float = 180.0  # its correlation time
     gps_v_acc_m: float = 2.0
     gps_speed_acc_m_s: float = 0.1
     gps_num_sats: int = 10
@@ -158,8 +161,8 @@ def truth_offset_n(nav_origin: tuple[float, float, float], cfg: SyntheticConfig)
 
 def generate(cfg: SyntheticConfig) -> SyntheticFlight:
     """Simulate the stream (deterministic for a given config, one generator per noise source)."""
-    seeds = np.random.SeedSequence(cfg.seed).spawn(6)
-    rng_imu, rng_bias, rng_gps, rng_baro, rng_vo, rng_init = (np.random.default_rng(s) for s in seeds)
+    seeds = np.random.SeedSequence(cfg.seed).spawn(7)
+    rng_imu, rng_bias, rng_gps, rng_baro, rng_vo, rng_init, rng_gps_markov = (np.random.default_rng(s) for s in seeds)
     dt = 1.0 / cfg.imu_rate_hz
     n = round(cfg.duration_s * cfg.imu_rate_hz)
     t = np.arange(1, n + 1) * dt
@@ -177,7 +180,7 @@ def generate(cfg: SyntheticConfig) -> SyntheticFlight:
         (t[i], 0, ImuSample(float(t[i]), gyro[i], accel[i])) for i in range(n)
     ]
     if cfg.with_gps:
-        records += _gps(cfg, rng_gps)
+        records += _gps(cfg, rng_gps, rng_gps_markov)
     if cfg.with_baro:
         records += _baro(cfg, rng_baro)
     if cfg.with_vo:
@@ -190,7 +193,21 @@ def _sample_times(rate_hz: float, cfg: SyntheticConfig) -> np.ndarray:
     return np.arange(1, int(cfg.duration_s * rate_hz) + 1) / rate_hz
 
 
-def _gps(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, int, Measurement]]:
+def gauss_markov_at(t_s: np.ndarray, sigma: float, tau_s: float, rng: np.random.Generator, dim: int) -> np.ndarray:
+    """Stationary first-order Gauss-Markov samples (len(t_s), dim) at increasing times ``t_s``, exact per interval:
+    b(0) ~ N(0, sigma^2), b' = phi b + sigma sqrt(1 - phi^2) n with phi = exp(-dt / tau)."""
+    n = rng.standard_normal((t_s.size, dim))
+    phi = np.exp(-np.diff(t_s, prepend=t_s[:1]) / tau_s)
+    b = np.empty_like(n)
+    b[0] = sigma * n[0]
+    for i in range(1, t_s.size):
+        b[i] = phi[i] * b[i - 1] + sigma * np.sqrt(1.0 - phi[i] ** 2) * n[i]
+    return b
+
+
+def _gps(
+    cfg: SyntheticConfig, rng: np.random.Generator, rng_markov: np.random.Generator
+) -> list[tuple[float, int, Measurement]]:
     t = np.concatenate([[1.0 / cfg.imu_rate_hz], _sample_times(cfg.gps_rate_hz, cfg)])
     if cfg.gps_outage_s is not None:
         t = t[(t < cfg.gps_outage_s[0]) | (t >= cfg.gps_outage_s[1])]
@@ -200,6 +217,9 @@ def _gps(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, in
     v_ant = k["v"] + np.einsum("nij,nj->ni", k["R"], np.cross(k["omega"], t_bg))
     sig = np.array([cfg.gps_h_acc_m, cfg.gps_h_acc_m, cfg.gps_v_acc_m])
     p_meas = p_ant + rng.normal(0.0, 1.0, p_ant.shape) * sig
+    if cfg.gps_markov_sigma_m > 0.0:
+        p_meas[:, :2] += gauss_markov_at(t, cfg.gps_markov_sigma_m, cfg.gps_markov_tau_s, rng_markov, 2)
+    h_acc = float(np.hypot(cfg.gps_h_acc_m, cfg.gps_markov_sigma_m))
     if cfg.gps_jump is not None:
         t0, t1, *offset = cfg.gps_jump
         p_meas[(t >= t0) & (t < t1)] += offset  # with unchanged reported accuracy
@@ -216,7 +236,7 @@ def _gps(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, in
                 float(lon[i]),
                 float(h[i]),
                 v_meas[i],
-                cfg.gps_h_acc_m,
+                h_acc,
                 cfg.gps_v_acc_m,
                 cfg.gps_num_sats,
                 cfg.gps_speed_acc_m_s,
