@@ -64,6 +64,6 @@ class FanOut:
             item = q.get()
             if item is _DONE:
                 if self._error is not None:
-                    raise RuntimeError(f"frame source failed: {self._error}") from self._error
+                    raise self._error  # the source's own error (e.g. no GL), for every consumer
                 return
             yield item

@@ -67,3 +67,12 @@ def test_end_to_end_without_images_and_gate_failure(tmp_path, capsys) -> None:
     for f in ("report.md", "ground_truth.tum", "ekf_no_vo.tum", "ekf_ideal_vo.tum", "run.rrd"):
         assert (out / f).is_file(), f
     assert any((out / "plots").glob("*.png"))
+
+
+def test_no_gl_is_a_clear_error_not_a_traceback(tmp_path, monkeypatch, capsys) -> None:
+    path = tmp_path / "cheap.yaml"
+    path.write_text(CHEAP + "variants: [ekf]\n")
+    monkeypatch.setenv("MUJOCO_GL", "glfw")  # the render worker is a fresh process: it cannot get a GL context
+    assert main([str(path), "--out", str(tmp_path / "run"), "--no-progress"]) == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert "libegl1" in err and "Traceback" not in err
