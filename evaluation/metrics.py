@@ -162,7 +162,7 @@ def update_statistics(updates: Iterable[UpdateRecord], t0: float = -np.inf, t1: 
             "rejected": dict(sorted(Counter(u.reason for u in recs if not u.accepted).items())),
             "acceptance_rate": accepted / len(recs),
             "nis_mean": float(nis.mean()) if nis.size else None,
-            "nis_dof": int(np.size(recs[0].innovation)),
+            "nis_dof": max(int(np.size(u.innovation)) for u in recs),  # rejected-before-model records are empty
         }
     return out
 

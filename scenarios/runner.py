@@ -20,6 +20,7 @@ from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
 from evaluation.metrics_json import write_metrics_json
 from evaluation.pipeline import evaluate_run
+from evaluation.report import write_report
 from measurements import so3
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
@@ -112,7 +113,7 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         out_dir,
         scenario.name,
         scenario.sim.seed,
-        0.0,
+        time.perf_counter() - wall0,
         gt_nav,
         {n: r.track for n, r in results.items()},
         windows,
@@ -195,6 +196,7 @@ def _finish(out_dir: Path, doc: dict, wall_s: float, stage: dict[str, float], re
             cpu = r.timing.get(key)
             doc["variants"][name]["timing"][f"ekf_{key}"] = round(cpu, 1) if cpu else None
     write_metrics_json(out_dir / "metrics.json", doc)
+    write_report(out_dir / "report.md", doc, sorted((out_dir / "plots").glob("*.png")))
     return doc
 
 
