@@ -102,8 +102,10 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
 
     t = time.perf_counter()
     nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
-    if nav_origin is None:
-        raise RuntimeError("no estimator variant initialised: no GPS fix in the dataset?")
+    if nav_origin is None:  # no EKF variant ran (vo_only alone): the EKF's origin would be the first fix
+        if not ds.gps:
+            raise RuntimeError(f"{root}: the dataset has no GPS fix to put the nav origin at")
+        nav_origin = (ds.gps[0].lat_deg, ds.gps[0].lon_deg, ds.gps[0].height_m)
     eval_origin, origin_error_m = evaluation_origin(ds, nav_origin, est_cfg)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
     duration = float(ds.ground_truth.t_s[-1])
