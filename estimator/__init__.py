@@ -3,7 +3,8 @@
 Entry point: ``estimator.pipeline.run_estimator(records, config, odometry=None) -> EstimatorResult``.
 
 - ``config``: ``EkfConfig`` (load from YAML with ``estimator.config.load_ekf_config``).
-- ``state``: the nominal ``NavState`` and the named error-state slices ``IDX`` (Eq. 19, 20, 26).
+- ``state``: the nominal ``NavState`` and the named error-state slices ``IDX`` (Eq. 19, 20, 26; optional
+  barometer-bias and GPS-error slots beyond the paper).
 - ``propagation``: IMU integration (Eq. 18, 21) and the Jacobians J_S, J_W (Eq. 22-25).
 - ``rotation``: exp, log, J_r^-1 and 3x3 products on python floats, for the hot loop.
 - ``state_helper``: the only owner of P: propagate (Eq. 27-29), gated Joseph update (Eq. 37-38), clone, reset.
