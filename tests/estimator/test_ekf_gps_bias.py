@@ -143,10 +143,10 @@ def test_synthetic_gauss_markov_statistics() -> None:
 SEEDS = range(10)
 
 
-def _mc(bias_state: bool) -> tuple[np.ndarray, np.ndarray, int]:
-    """Per-time MC-average horizontal NEES, pooled |e| <= 3 sigma per axis, GPS chi2 rejections."""
-    nees_runs, inside, rejections = [], [], 0
-    for seed in SEEDS:
+def _mc(bias_state: bool, seeds: range) -> tuple[np.ndarray, np.ndarray]:
+    """Per-time MC-average horizontal NEES and the pooled fraction of |e| <= 3 sigma per horizontal axis."""
+    nees_runs, inside = [], []
+    for seed in seeds:
         sc = SyntheticConfig(
             duration_s=40.0, seed=seed, imu_rate_hz=100.0, with_vo=False, gps_h_acc_m=0.3, gps_markov_sigma_m=SIGMA_B
         )
@@ -158,21 +158,30 @@ def _mc(bias_state: bool) -> tuple[np.ndarray, np.ndarray, int]:
         P = result.track.P_p_m2[::10, NE, NE]
         nees_runs.append(np.einsum("ni,nij,nj->n", e, np.linalg.inv(P), e))
         inside.append(np.abs(e) <= 3.0 * np.sqrt(np.einsum("nii->ni", P)))
-        rejections += result.counters.get("gps_chi2", 0)
     n = min(len(r) for r in nees_runs)
-    return np.mean([r[:n] for r in nees_runs], axis=0), np.concatenate(inside).mean(axis=0), rejections
+    return np.mean([r[:n] for r in nees_runs], axis=0), np.concatenate(inside).mean(axis=0)
+
+
+def _band(m: int) -> tuple[float, float]:
+    """95 % band of the mean of m chi-square(2) NEES samples."""
+    return chi2.ppf(0.025, 2 * m) / m, chi2.ppf(0.975, 2 * m) / m
 
 
 def test_monte_carlo_consistency_with_gauss_markov_gps() -> None:
-    """10 seeds: with the state, mean horizontal NEES in the 95 % band and >= 95 % within 3 sigma per axis;
-    without it (the paper's independent fixes), the filter is overconfident."""
-    m = len(SEEDS)
-    lo, hi = chi2.ppf(0.025, 2 * m) / m, chi2.ppf(0.975, 2 * m) / m
-    nees_on, frac_on, _ = _mc(True)
-    nees_off, frac_off, _ = _mc(False)
-    print(f"NEES on {nees_on.mean():.2f} off {nees_off.mean():.2f} band ({lo:.2f}, {hi:.2f})")
-    print("within 3 sigma on", frac_on, "off", frac_off)
-    assert lo < float(nees_on.mean()) < hi, (float(nees_on.mean()), lo, hi)
-    assert np.all(frac_on >= 0.95), frac_on
-    assert float(nees_off.mean()) > 5.0 * hi
-    assert np.all(frac_off < 0.9), frac_off
+    """10 seeds with the state on: mean horizontal NEES in the 95 % band, >= 95 % within 3 sigma per axis."""
+    lo, hi = _band(len(SEEDS))
+    nees, frac = _mc(True, SEEDS)
+    print(f"NEES {nees.mean():.2f} in ({lo:.2f}, {hi:.2f}); within 3 sigma {frac}")
+    assert lo < float(nees.mean()) < hi, (float(nees.mean()), lo, hi)
+    assert np.all(frac >= 0.95), frac
+
+
+def test_independent_fixes_are_overconfident_on_gauss_markov_gps() -> None:
+    """The paper's filter (each fix independent, state off) on the same errors: NEES far above the band, and
+    well under 95 % within 3 sigma (three seeds show it: NEES ~100)."""
+    seeds = range(3)
+    _, hi = _band(len(seeds))
+    nees, frac = _mc(False, seeds)
+    print(f"NEES {nees.mean():.2f} (band top {hi:.2f}); within 3 sigma {frac}")
+    assert float(nees.mean()) > 5.0 * hi
+    assert np.all(frac < 0.9), frac
