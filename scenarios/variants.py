@@ -102,7 +102,8 @@ def run_vo_only_variant(
     T_nb = traj.body_poses(T_bc)
     n = len(traj.t_s)
     z3 = np.zeros((n, 3))
-    track = EstimateTrack(traj.t_s, T_nb[:, :3, 3].copy(), T_nb[:, :3, :3].copy(), z3, np.full((n, 3, 3), np.nan))
+    no_cov = np.zeros((n, 3, 3))  # the VO alone states no absolute covariance
+    track = EstimateTrack(traj.t_s, T_nb[:, :3, 3].copy(), T_nb[:, :3, :3].copy(), z3, no_cov)
     counters = {"frames": n, "tracking_lost": int(np.sum(~traj.valid))}
     return VariantResult(
         "vo_only", track, [], counters, {"ekf_us_per_imu_median": None, "vo_hz": n / wall if wall else None}
