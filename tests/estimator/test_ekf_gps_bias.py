@@ -143,9 +143,10 @@ def test_synthetic_gauss_markov_statistics() -> None:
 SEEDS = range(10)
 
 
-def _mc(bias_state: bool, seeds: range) -> tuple[np.ndarray, np.ndarray]:
-    """Per-time MC-average horizontal NEES and the pooled fraction of |e| <= 3 sigma per horizontal axis."""
-    nees_runs, inside = [], []
+def _mc(bias_state: bool, seeds: range) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per-time MC-average horizontal NEES, the pooled fraction of |e| <= 3 sigma per horizontal axis and the
+    NIS of every gated GPS update (4 dof)."""
+    nees_runs, inside, nis = [], [], []
     for seed in seeds:
         sc = SyntheticConfig(
             duration_s=40.0, seed=seed, imu_rate_hz=100.0, with_vo=False, gps_h_acc_m=0.3, gps_markov_sigma_m=SIGMA_B
@@ -158,8 +159,9 @@ def _mc(bias_state: bool, seeds: range) -> tuple[np.ndarray, np.ndarray]:
         P = result.track.P_p_m2[::10, NE, NE]
         nees_runs.append(np.einsum("ni,nij,nj->n", e, np.linalg.inv(P), e))
         inside.append(np.abs(e) <= 3.0 * np.sqrt(np.einsum("nii->ni", P)))
+        nis += [u.nis for u in result.updates if u.sensor == "gps" and np.isfinite(u.nis)]
     n = min(len(r) for r in nees_runs)
-    return np.mean([r[:n] for r in nees_runs], axis=0), np.concatenate(inside).mean(axis=0)
+    return np.mean([r[:n] for r in nees_runs], axis=0), np.concatenate(inside).mean(axis=0), np.array(nis)
 
 
 def _band(m: int) -> tuple[float, float]:
@@ -168,12 +170,16 @@ def _band(m: int) -> tuple[float, float]:
 
 
 def test_monte_carlo_consistency_with_gauss_markov_gps() -> None:
-    """10 seeds with the state on: mean horizontal NEES in the 95 % band, >= 95 % within 3 sigma per axis."""
+    """10 seeds with the state on: mean horizontal NEES in the 95 % band, >= 95 % within 3 sigma per axis, and
+    the GPS innovations consistent too (mean NIS ~ 4 = dof, about 5 % beyond the 0.95 gate)."""
     lo, hi = _band(len(SEEDS))
-    nees, frac = _mc(True, SEEDS)
-    print(f"NEES {nees.mean():.2f} in ({lo:.2f}, {hi:.2f}); within 3 sigma {frac}")
+    nees, frac, nis = _mc(True, SEEDS)
+    gate = chi2.ppf(0.95, 4)
+    print(f"NEES {nees.mean():.2f} in ({lo:.2f}, {hi:.2f}); within 3 sigma {frac}; GPS NIS {nis.mean():.2f}")
     assert lo < float(nees.mean()) < hi, (float(nees.mean()), lo, hi)
     assert np.all(frac >= 0.95), frac
+    assert 3.6 < float(nis.mean()) < 4.4
+    assert 0.03 < float(np.mean(nis > gate)) < 0.08
 
 
 def test_independent_fixes_are_overconfident_on_gauss_markov_gps() -> None:
@@ -181,7 +187,7 @@ def test_independent_fixes_are_overconfident_on_gauss_markov_gps() -> None:
     well under 95 % within 3 sigma (three seeds show it: NEES ~100)."""
     seeds = range(3)
     _, hi = _band(len(seeds))
-    nees, frac = _mc(False, seeds)
+    nees, frac, _ = _mc(False, seeds)
     print(f"NEES {nees.mean():.2f} (band top {hi:.2f}); within 3 sigma {frac}")
     assert float(nees.mean()) > 5.0 * hi
     assert np.all(frac < 0.9), frac
