@@ -18,6 +18,13 @@ estimator:
   # real VO the bias absorbs the VO's vertical drift at altitude (ci_high_altitude, ekf: z 0.77 m without,
   # 1.92 m with). Switch it on with estimator: {baro: {bias_state: true}}.
   baro: {bias_state: false, bias_random_walk_m_sqrt_s: 0.08, sigma_m: 0.35}
+  # The GPS error state (beyond the paper: north/east first-order Gauss-Markov, Eq. 39 + b). A receiver's
+  # error is correlated over minutes (the simulated one: 1.47 m, tau 180 s, 0.3 m white); fused as white
+  # noise (the paper) the filter believes its position to ~0.2 m and rejects good fixes once VO makes it
+  # confident. Measured on gps_outage_500s (seed 7), before -> after: within 3 sigma x/y over the flight,
+  # ekf_no_vo 0.66/0.56 -> 1.00/1.00, ekf 0.28/0.36 -> 0.88/0.83; GPS fixes rejected by ekf 350 -> 242;
+  # ekf over the outage x 17.8 -> 13.7 m, y 3.85 -> 1.37 m.
+  gps: {bias_state: true, bias_sigma_m: 1.4, bias_tau_s: 180.0, bias_white_floor_m: 0.3}
 vo:
   # Eq. 8's w (weight of the reprojection term against the IMU-integral prior). The VO's estimate is then
   # fused by the EKF that made the prior, so a heavy prior feeds the EKF's own drift back to it
