@@ -44,6 +44,7 @@ def evaluate_run(
     gps_fixes_n: tuple[np.ndarray, np.ndarray] | None = None,
     frames: Iterable[StereoFrame] | None = None,
     vo_info: Iterable[RelativePose] | None = None,
+    features_px: Mapping[float, np.ndarray] | None = None,
 ) -> dict:
     """Score every variant per window, check gates, write the run folder; returns the metrics.json document.
 
@@ -81,6 +82,7 @@ def evaluate_run(
             windows,
             frames=frames,
             vo_info=vo_info,
+            features_px=features_px,
             alignments=alignments,
         )
     return doc

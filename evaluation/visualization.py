@@ -78,8 +78,9 @@ def _log_camera(
 ) -> None:
     for f in frames:
         rec.set_time(TIMELINE, duration=float(f.t_s))
-        rec.log("camera/left", rr.Image(f.left))
-        rec.log("camera/right", rr.Image(f.right))
+        # JPEG: a viewer's copy, ~10x smaller than raw; the lossless frames are the dataset's (--images).
+        rec.log("camera/left", rr.Image(f.left).compress(jpeg_quality=85))
+        rec.log("camera/right", rr.Image(f.right).compress(jpeg_quality=85))
         if features_px is not None and f.t_s in features_px:
             rec.log("camera/left/features", rr.Points2D(np.asarray(features_px[f.t_s]), radii=2.0))
     rec.reset_time()

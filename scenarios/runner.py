@@ -28,6 +28,8 @@ from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, r
 from sim_world.dataset import Dataset, read_dataset
 from sim_world.export import DEFAULT_CACHE, ensure_dataset, frame_stream_from_truth
 
+RRD_FRAME_EVERY = 10  # with --rerun, every 10th stereo frame (1 Hz) goes into run.rrd with its tracked features
+
 
 @dataclass(frozen=True)
 class RunOptions:
@@ -97,7 +99,7 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
     est_cfg = configure_estimator(scenario, ds)
 
     t = time.perf_counter()
-    results = _run_variants(scenario, ds, est_cfg, variants, options.progress)
+    results = _run_variants(scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0)
     stage["estimation_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
@@ -125,6 +127,8 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         rrd=options.rerun,
         gps_fixes_n=gps_fixes_in_nav(ds.gps, eval_origin),
         vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
+        frames=results["ekf"].frames if "ekf" in results else None,
+        features_px=results["ekf"].features_px if "ekf" in results else None,
     )
     stage["scoring_s"] = time.perf_counter() - t
     extra = {
@@ -136,7 +140,7 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
 
 
 def _run_variants(
-    scenario: Scenario, ds: Dataset, est_cfg, variants: tuple[str, ...], progress: bool
+    scenario: Scenario, ds: Dataset, est_cfg, variants: tuple[str, ...], progress: bool, keep_frames_every: int
 ) -> dict[str, VariantResult]:
     results: dict[str, VariantResult] = {}
     frame_variants = [v for v in variants if v in FRAME_VARIANTS]
@@ -156,8 +160,9 @@ def _run_variants(
                     if name == "vo_only":
                         results[name] = run_vo_only_variant(ds, scenario.vo, est_cfg, frames, T_nc0)
                     else:
+                        keep = keep_frames_every if name == "ekf" else 0
                         results[name] = run_ekf_variant(
-                            name, ds, est_cfg, vo_config_for(name, scenario.vo), frames, False
+                            name, ds, est_cfg, vo_config_for(name, scenario.vo), frames, keep
                         )
                 except BaseException as e:
                     errors.append(e)
@@ -167,7 +172,7 @@ def _run_variants(
             threads.append(th)
     for name in variants:
         if name not in FRAME_VARIANTS:
-            results[name] = run_ekf_variant(name, ds, est_cfg, scenario.vo, None, False)
+            results[name] = run_ekf_variant(name, ds, est_cfg, scenario.vo, None)
     for th in threads:
         th.join()
     if errors:

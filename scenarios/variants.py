@@ -35,6 +35,8 @@ class VariantResult:
     timing: dict[str, float | None]  # ekf_us_per_imu_median, vo_hz (DESIGN.md §3 keys) and more
     nav_origin: tuple[float, float, float] | None = None
     vo_outputs: list[RelativePose] | None = None
+    frames: list[StereoFrame] | None = None  # a subsample, with the tracked features, for the rerun recording
+    features_px: dict[float, np.ndarray] | None = None
 
 
 def base_records(ds: Dataset, variant: str) -> list:
@@ -50,29 +52,42 @@ def vo_config_for(variant: str, vo: VoConfig) -> VoConfig:
 
 
 class _RecordingOdometry:
-    """Wraps the VO to keep its outputs (for the logs and rerun) and its per-frame cost."""
+    """Wraps the VO to keep its outputs (for the logs and rerun) and, every ``keep_every`` frames, the frame
+    with the features it tracked (left-image pixels), for the rerun recording."""
 
-    def __init__(self, vo: LongRangeStereoVO) -> None:
+    def __init__(self, vo: LongRangeStereoVO, keep_every: int = 0) -> None:
         self.vo = vo
+        self.keep_every = keep_every
         self.outputs: list[RelativePose] = []
+        self.frames: list[StereoFrame] = []
+        self.features_px: dict[float, np.ndarray] = {}
 
     def process(self, frame: StereoFrame, prior: RelativePose | None) -> RelativePose | None:
         out = self.vo.process(frame, prior)
         if out is not None:
             self.outputs.append(out)
+        if self.keep_every and self.vo.frames % self.keep_every == 1:
+            self.frames.append(frame)
+            self.features_px[frame.t_s] = self.vo.map.uv[self.vo.map.alive].copy()
         return out
 
 
 def run_ekf_variant(
-    name: str, ds: Dataset, ekf: EkfConfig, vo: VoConfig, frames: Iterable[StereoFrame] | None, progress: bool
+    name: str,
+    ds: Dataset,
+    ekf: EkfConfig,
+    vo: VoConfig,
+    frames: Iterable[StereoFrame] | None,
+    keep_frames_every: int = 0,
 ) -> VariantResult:
-    """One EKF variant over the dataset; frame variants also consume ``frames`` (time-ordered)."""
+    """One EKF variant over the dataset; frame variants also consume ``frames`` (time-ordered) and keep every
+    ``keep_frames_every``-th of them (0: none) for the rerun recording."""
     records: Iterable = base_records(ds, name)
     odometry = None
     if name in ("ekf", "ekf_stereo_vo"):
         if frames is None:
             raise ValueError(f"variant {name} needs rendered frames")
-        odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(name, vo)))
+        odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(name, vo)), keep_frames_every)
         records = merge_streams(records, frames)
     elif name not in ("ekf_no_vo", "ekf_ideal_vo"):
         raise ValueError(f"{name} is not an EKF variant")
@@ -83,9 +98,12 @@ def run_ekf_variant(
         "vo_hz": (1000.0 / vo_ms) if vo_ms else None,
         **{k: v for k, v in res.timing.items() if k != "us_per_imu_median"},
     }
+    if odometry is None:
+        return VariantResult(name, res.track, res.updates, res.counters, timing, res.nav_origin)
     return VariantResult(
-        name, res.track, res.updates, res.counters, timing, res.nav_origin, odometry.outputs if odometry else None
-    )
+        name, res.track, res.updates, res.counters, timing, res.nav_origin, odometry.outputs, odometry.frames,
+        odometry.features_px,
+    )  # fmt: skip
 
 
 def run_vo_only_variant(
