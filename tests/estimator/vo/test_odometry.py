@@ -116,3 +116,13 @@ def test_fast_rotation_is_tracked_with_the_imu_prior() -> None:
     assert all(o is not None for o in with_prior[1:])
     assert s["rel_trans"] < 0.03 and s["rot_deg"] < 0.05
     assert sum(o is None for o in without[1:]) > len(without) // 2
+
+
+def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: SyntheticSequence) -> None:
+    """Sec. 3.1 keyframe policy in long-range mode: halving the parallax threshold (the default 0.015 against
+    the former 0.03) inserts more keyframes over the same flight, and accuracy holds."""
+    dense, outs, s = _run(high_sequence, VoConfig())
+    sparse, _, _ = _run(high_sequence, VoConfig(long_range_keyframe_parallax=0.03))
+    assert {o.mode for o in outs[1:]} == {"long_range"}
+    assert dense.map.keyframes[-1].kf_id >= 1.4 * sparse.map.keyframes[-1].kf_id
+    assert s["rel_trans"] < 0.05 and 0.5 < s["nees"] < 15.0
