@@ -46,19 +46,16 @@ class VoConfig:
     stereo_min_disparity_px: float = field(default=3.0, metadata=_r(0.0, None))  # direct triangulation, stereo mode
     static_min_disparity_px: float = field(default=0.5, metadata=_r(0.0, None))  # long_range=False
     stereo_keyframe_interval: int = field(default=4, metadata=_r(1, None))
-    # translation / median depth. With 0.03 (and sigma_d_px 1) the VO overestimated translation by 1.0-1.4 % on
-    # rendered frames at 110-115 m (ci_high_altitude, seed 3, 5 cm prior); 0.015 with sigma_d_px 0.5: 0.0-0.2 %
-    long_range_keyframe_parallax: float = field(default=0.015, metadata=_r(0.0, None))
+    long_range_keyframe_parallax: float = field(default=0.03, metadata=_r(0.0, None))  # translation / median depth
     max_keyframe_interval: int = field(default=30, metadata=_r(1, None))
     keyframe_track_ratio: float = field(default=0.6, metadata=_r(0.0, 1.0))
     window_keyframes: int = field(default=6, metadata=_r(2, 50))
     max_landmarks: int = field(default=1500, metadata=_r(50, None))
     # inverse-depth filter (Sec. 3.3) and multi-view triangulation (Sec. 3.2)
-    # Eq. 4 disparity sigma in the filter (paper: sigma_d^2 = 1). At 1 px the per-frame stereo observations of a
-    # 0.3-0.9 px disparity weighed nothing against the pseudo-baseline ones (Eq. 5), whose baseline is the VO's
-    # own motion, so the map's scale followed the VO's (a positive scale bias at 100-150 m); the matcher's
-    # sub-pixel disparities are good to ~0.25 px (stereo_sigma_d_px), 0.5 keeps a margin.
-    sigma_d_px: float = field(default=0.5, metadata=_r(1e-3, None))
+    # Filter (Eq. 4-6), paper: sigma_d^2 = 1. 0.5 px with long_range_keyframe_parallax 0.015 removes the VO's
+    # +1.2 % translation-scale bias at 110 m on rendered frames (5 cm prior), but in the EKF loop (w = 0.9) it
+    # made a 130 s outage at 120-140 m worse (x RMSE 9.7 -> 14.6 m, seed 7): the paper's values are kept.
+    sigma_d_px: float = field(default=1.0, metadata=_r(1e-3, None))
     stereo_sigma_d_px: float = field(default=0.25, metadata=_r(1e-3, None))  # Eq. 1 for static-stereo points
     sigma_u1_px: float = field(default=2.0, metadata=_r(1e-3, None))  # paper: sigma_u1^2 = 4
     converged_rel_sigma: float = field(default=0.1, metadata=_r(1e-4, 1.0))  # sigma_rho / rho to join the map

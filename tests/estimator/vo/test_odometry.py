@@ -119,9 +119,9 @@ def test_fast_rotation_is_tracked_with_the_imu_prior() -> None:
 
 
 def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: SyntheticSequence) -> None:
-    """Sec. 3.1 keyframe policy in long-range mode: halving the parallax threshold (the default 0.015 against
-    the former 0.03) inserts more keyframes over the same flight, and accuracy holds."""
-    dense, outs, s = _run(high_sequence, VoConfig())
+    """Sec. 3.1 keyframe policy in long-range mode: halving the parallax threshold inserts more keyframes over
+    the same flight, and accuracy holds."""
+    dense, outs, s = _run(high_sequence, VoConfig(long_range_keyframe_parallax=0.015))
     sparse, _, _ = _run(high_sequence, VoConfig(long_range_keyframe_parallax=0.03))
     assert {o.mode for o in outs[1:]} == {"long_range"}
     assert dense.map.keyframes[-1].kf_id >= 1.4 * sparse.map.keyframes[-1].kf_id
