@@ -29,5 +29,8 @@ vo:
   # Eq. 8's w (weight of the reprojection term against the IMU-integral prior). The VO's estimate is then
   # fused by the EKF that made the prior, so a heavy prior feeds the EKF's own drift back to it
   # (ci_high_altitude, seed 3, ekf over the outage: x 7.8, y 4.3 m at w = 0.5; x 0.48, y 1.99 m at w = 0.9;
-  # x 1.39, y 0.70 m at w = 0.99). The prior still guides matching (Sec. 3.5) at any w.
-  reprojection_weight: 0.9
+  # x 1.39, y 0.70 m at w = 0.99). At 120-140 m AGL the VO's translation along the optical axis is set by the
+  # prior (disparity 0.3-0.9 px), so the prior leaks into the map's scale: a 130 s outage at 120-140 m (seed 7)
+  # gave x 9.72, y 5.41 m at w = 0.9 and x 2.84, y 4.64 m at w = 0.99; ci_outage and ci_low_altitude are
+  # neutral (0.64/0.44 and 0.69/0.20 m). The prior still guides matching (Sec. 3.5) at any w.
+  reprojection_weight: 0.99
