@@ -31,6 +31,8 @@ vo:
   # (ci_high_altitude, seed 3, ekf over the outage: x 7.8, y 4.3 m at w = 0.5; x 0.48, y 1.99 m at w = 0.9;
   # x 1.39, y 0.70 m at w = 0.99). At 120-140 m AGL the VO's translation along the optical axis is set by the
   # prior (disparity 0.3-0.9 px), so the prior leaks into the map's scale: a 130 s outage at 120-140 m (seed 7)
-  # gave x 9.72, y 5.41 m at w = 0.9 and x 2.84, y 4.64 m at w = 0.99; ci_outage and ci_low_altitude are
-  # neutral (0.64/0.44 and 0.69/0.20 m). The prior still guides matching (Sec. 3.5) at any w.
-  reprojection_weight: 0.99
+  # gave x 9.72, y 5.41 m at w = 0.9 and x 2.84, y 4.64 m at w = 0.99, but the whole gps_outage_500s flight
+  # (seed 7, over [500, 720] s) went the other way: x 13.7, y 1.37 m at w = 0.9; x 26.1, y 6.25 m at 0.99.
+  # Single seeds both; w = 0.9 until a multi-seed sweep says otherwise. The prior still guides matching
+  # (Sec. 3.5) at any w.
+  reprojection_weight: 0.9
