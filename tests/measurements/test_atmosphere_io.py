@@ -31,3 +31,9 @@ def test_atomic_write_leaves_no_partial_file(tmp_path) -> None:
             raise RuntimeError("boom")
     assert target.read_text() == "first"
     assert [p.name for p in tmp_path.iterdir()] == ["out.txt"]
+
+
+def test_atomic_write_is_readable_like_a_plain_file(tmp_path) -> None:
+    target = tmp_path / "metrics.json"
+    atomic_write_text(target, "{}")
+    assert target.stat().st_mode & 0o777 == 0o644
