@@ -67,7 +67,10 @@ class SimSpec:
         h = hashlib.sha256(json.dumps(self.resolved, sort_keys=True).encode())
         for root in (Path(__file__).parent, Path(__file__).parents[1] / "measurements"):
             for src in sorted(root.rglob("*")):
-                if src.suffix in (".py", ".yaml", ".xml") and "render" not in src.parts:
+                # The renderer makes no dataset file except the camera calibration (images are streamed).
+                if src.suffix in (".py", ".yaml", ".xml") and (
+                    "render" not in src.parts or src.name == "calibration.py"
+                ):
                     h.update(src.read_bytes())
         return h.hexdigest()[:16]
 
