@@ -17,13 +17,13 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from scipy.spatial.transform import Rotation, Slerp
 
 from measurements import GroundTruthTrack, StereoFrame
 from measurements.config import ConfigError, to_dict
 from measurements.io import atomic_write_text
 from sim_world import dataset
 from sim_world.render.calibration import calibration_yaml
+from sim_world.render.poses import poses_at
 from sim_world.simulate import Simulation, simulate
 from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
 
@@ -75,16 +75,13 @@ def frame_stream_from_truth(
     spec: SimSpec, times_s: np.ndarray, gt: GroundTruthTrack, *, progress: bool = False
 ) -> Iterator[StereoFrame]:
     """Stereo frames at ``times_s``, rendered by a worker process from the true IMU poses (interpolated
-    from the ground truth: linear in position, slerp in attitude)."""
+    from the ground truth by ``sim_world.render.poses.poses_at``)."""
     from tqdm import tqdm
 
     from sim_world.render.stream import stream_frames
 
     t = np.asarray(times_s, float)
-    p = np.column_stack([np.interp(t, gt.t_s, gt.p_wb_m[:, i]) for i in range(3)])
-    v = np.column_stack([np.interp(t, gt.t_s, gt.v_w_m_s[:, i]) for i in range(3)])
-    w = np.column_stack([np.interp(t, gt.t_s, gt.omega_b_rad_s[:, i]) for i in range(3)])
-    R = Slerp(gt.t_s, Rotation.from_matrix(gt.R_wb))(t).as_matrix()
+    p, R, v, w = poses_at(gt, t)
     cache = str(Path(spec.world.render.cache_dir or ".cache/render") / "frames") if spec.images == "cache" else None
     frames = stream_frames(
         spec.world.render, spec.camera, spec.world.terrain, spec.seed, t, p, R, v, w, clean_cache_dir=cache

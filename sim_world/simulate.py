@@ -10,6 +10,8 @@ import numpy as np
 from measurements import RelativePose, StereoCalibration
 from sim_world.flight import FlightResult, simulate_flight
 from sim_world.render.calibration import make_calibration
+from sim_world.render.config import CameraConfig
+from sim_world.render.poses import frame_times
 from sim_world.rng import stream
 from sim_world.sensors.events import CameraBlackout, CameraDrop, of_type
 from sim_world.sensors.ideal_vo import IdealVoModel
@@ -32,13 +34,12 @@ class Simulation:
     timing_s: dict[str, float] = field(default_factory=dict)
 
 
-def camera_times_s(duration_s: float, rate_hz: float, events: tuple = (), seed: int = 0) -> np.ndarray:
+def camera_times_s(camera: CameraConfig, duration_s: float, events: tuple = (), seed: int = 0) -> np.ndarray:
     """Frame times k / rate on the IMU clock (hardware trigger), k >= 1, inside the flight, less the frames
     lost to ``camera_blackout`` windows and ``camera_drop`` draws (own random stream)."""
-    n = int(np.floor(duration_s * rate_hz + 1e-9))
-    t = np.arange(1, n + 1) / rate_hz
-    keep = np.ones(n, dtype=bool)
-    draw = stream(seed, "camera_drop").uniform(size=n)
+    t = frame_times(camera, duration_s, t_start_s=1.0 / camera.rate_hz)
+    keep = np.ones(t.size, dtype=bool)
+    draw = stream(seed, "camera_drop").uniform(size=t.size)
     for ev in of_type(events, CameraBlackout):
         keep &= ~ev.active(t)
     for ev in of_type(events, CameraDrop):
@@ -61,5 +62,5 @@ def simulate(spec: SimSpec, *, progress: bool = False) -> Simulation:
     )
     timing["sensors_s"] = time.perf_counter() - t1
     duration_s = float(flight.trace.t_s[-1])
-    times = camera_times_s(duration_s, spec.camera.rate_hz, spec.timeline, spec.seed)
+    times = camera_times_s(spec.camera, duration_s, spec.timeline, spec.seed)
     return Simulation(spec, terrain, flight, sensors, ideal_vo, calib, times, timing)
