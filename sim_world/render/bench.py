@@ -1,8 +1,10 @@
-"""Renderer benchmark: ``python -m sim_world.render.bench [--frames N] [--repeats R]``.
+"""Renderer benchmark: ``python -m sim_world.render.bench [--frames N] [--blocks B] [--repeats R]``.
 
-Prints stereo pairs/s at 640x480 at about 10 m and 150 m above ground (single process, and through the
-worker process), the ratio to a trivial GL scene on the same machine (to compare loaded machines), memory
-(RSS), the world build cost (median of repeats; texture synthesis uncached once) and the PNG disk cost.
+Prints stereo pairs/s at 640x480 at about 10 m and 150 m above ground: in one process, frame by frame
+(``render``) and pipelined (``render_frames``), timed in interleaved blocks of N pairs (median of B blocks,
+so that both see the same machine load); and through the worker process. Also the ratio to a trivial GL
+scene on the same machine (to compare loaded machines), the terrain's levels of detail drawn, memory (RSS),
+the world build cost (median of R builds; texture synthesis uncached once) and the PNG disk cost.
 """
 
 from __future__ import annotations
@@ -79,7 +81,8 @@ def trivial_pairs_per_s(cam: CameraConfig, n: int) -> float:
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--frames", type=int, default=200, help="pairs per measurement")
+    ap.add_argument("--frames", type=int, default=100, help="pairs per timed block")
+    ap.add_argument("--blocks", type=int, default=5, help="interleaved blocks per mode to take the median of")
     ap.add_argument("--repeats", type=int, default=3, help="world builds to take the median of")
     ap.add_argument("--no-texture-synthesis", action="store_true", help="skip timing the uncached texture build")
     ap.add_argument("--texture-filter", choices=("trilinear", "bilinear"), default="trilinear")
@@ -106,17 +109,33 @@ def main(argv: list[str] | None = None) -> None:
     base = trivial_pairs_per_s(cam, args.frames)
     print(f"trivial scene: {base:.0f} pairs/s")
     rss0 = _rss_mb()
-    results = {}
     with StereoRenderer(world, cam, terrain, seed=1) as r:
         rss = _rss_mb()
         for agl in (10.0, 150.0):
-            times, p, R = path(terrain, agl, args.frames, cam.rate_hz)
+            times, p, R = path(terrain, agl, args.frames * args.blocks, cam.rate_hz)
             r.render(times[0], p[0], R[0])
-            t0, c0 = time.perf_counter(), time.process_time()
-            frames = [r.render(t, pi, Ri) for t, pi, Ri in zip(times, p, R, strict=True)]
-            rate = args.frames / (time.perf_counter() - t0)
-            cpu_ms = (time.process_time() - c0) / args.frames * 1e3
-            results[agl] = rate
+            rates: dict[str, list[float]] = {"frame by frame": [], "pipelined": []}
+            cpu_ms: dict[str, list[float]] = {k: [] for k in rates}
+            for b in range(args.blocks):
+                blk = slice(b * args.frames, (b + 1) * args.frames)
+                for mode in rates:
+                    t0, c0 = time.perf_counter(), time.process_time()
+                    if mode == "pipelined":
+                        frames = list(r.render_frames(times[blk], p[blk], R[blk]))
+                    else:
+                        frames = [r.render(t, pi, Ri) for t, pi, Ri in zip(times[blk], p[blk], R[blk], strict=True)]
+                    rates[mode].append(args.frames / (time.perf_counter() - t0))
+                    cpu_ms[mode].append((time.process_time() - c0) / args.frames * 1e3)
+            for mode in rates:
+                rate = statistics.median(rates[mode])
+                print(
+                    f"single process, {agl:5.0f} m AGL, {mode:>14s}: {rate:5.1f} pairs/s (x{rate / base:.2f} of "
+                    f"trivial), {statistics.median(cpu_ms[mode]):.1f} CPU-ms/pair"
+                )
+            lod = r.world.terrain
+            levels = [lod.levels_for(pi, cam.fx_px, world.terrain_lod_error_px) for pi in p[:: args.frames // 4 or 1]]
+            hist = np.bincount(np.concatenate(levels), minlength=world.terrain_lod_levels) / len(levels)
+            print(f"  terrain tiles per level of detail (every 1st, 2nd, 4th, ... sample): {np.round(hist, 1)}")
             noisy = np.mean([len(cv2.imencode(".png", f.left, PNG_PARAMS)[1]) for f in frames[::10]])
             clean = np.mean(
                 [
@@ -125,14 +144,12 @@ def main(argv: list[str] | None = None) -> None:
                 ]
             )
             print(
-                f"single process, {agl:5.0f} m AGL: {rate:5.1f} pairs/s (x{rate / base:.2f} of trivial), "
-                f"{cpu_ms:.1f} CPU-ms/pair; dataset PNG {noisy / 1e3:.0f} kB/image = "
-                f"{2 * noisy * 7200 / 1e9:.1f} GB per 720 s at 10 Hz; clean cache {clean / 1e3:.0f} kB/pair = "
-                f"{clean * 7200 / 1e9:.1f} GB per 720 s"
+                f"  dataset PNG {noisy / 1e3:.0f} kB/image = {2 * noisy * 7200 / 1e9:.1f} GB per 720 s at 10 Hz; "
+                f"clean cache {clean / 1e3:.0f} kB/pair = {clean * 7200 / 1e9:.1f} GB per 720 s"
             )
     print(f"RSS: {rss:.0f} MB with one renderer ({rss - rss0:.0f} MB for the renderer)")
     for agl in (10.0, 150.0):
-        times, p, R = path(terrain, agl, args.frames + 1, cam.rate_hz)
+        times, p, R = path(terrain, agl, args.frames * args.blocks + 1, cam.rate_hz)
         gen = stream_frames(world, cam, tcfg, 1, times, p, R, queue_size=8)
         t_start = time.perf_counter()
         next(gen)

@@ -21,8 +21,11 @@ class RenderWorldConfig:
     cars: int = field(default=60, metadata={"range": (0, 5000)})
     object_chunks: int = field(default=12, metadata={"range": (1, 64)})  # merged meshes per side per material
     cull_distance_m: float = field(default=700.0, metadata={"range": (10.0, 1.0e5)})  # objects beyond: not drawn
-    # Terrain hfield tiles per side, each culled when out of view: no gain at 129 samples, ~30% at 513.
-    terrain_tiles: int = field(default=1, metadata={"range": (1, 64)})
+    # Terrain tiles per side, each culled when out of view and drawn at its level of detail (terrain_mesh.py).
+    terrain_tiles: int = field(default=8, metadata={"range": (1, 64)})
+    terrain_lod_levels: int = field(default=4, metadata={"range": (1, 8)})  # every 1st, 2nd, 4th, ... sample
+    # A tile is drawn at the coarsest level whose height error looks at most this large; 0: always every sample.
+    terrain_lod_error_px: float = field(default=0.5, metadata={"range": (0.0, 100.0)})
     ring: bool = True  # coarse outer terrain ring for the horizon
     # Texture minification: "trilinear" (GL default, smooth) or "bilinear" (nearest mip level: ~1.5x faster on
     # llvmpipe from 150 m, with faint bands where the mip level changes).

@@ -2,10 +2,16 @@
 
 Both eyes are drawn in one call (MuJoCo's side-by-side stereo with the camera's ``ipd`` = baseline): the
 rig's mocap body sits midway between the eyes, with MuJoCo's camera axes (x right, y up, looking along -z).
+``render_frames`` renders a sequence pipelined: GL's threads rasterise the next frame while this one gets
+its noise and goes to the consumer.
 """
 
 from __future__ import annotations
 
+import ctypes
+from collections.abc import Iterator
+
+import cv2
 import mujoco
 import numpy as np
 
@@ -48,9 +54,10 @@ class StereoRenderer:
         self._cam.fixedcamid = self.world.camera_id
         self._pert = mujoco.MjvPerturb()
         self._rect = mujoco.MjrRect(0, 0, 2 * W, H)
-        self._rgb = np.empty((H, 2 * W, 3), np.uint8)
+        self._grey = np.empty((H, 2 * W), np.uint8)  # GL rows: bottom-up
         self._depth = np.empty((H, 2 * W), np.float32)
         self._sky = SkyFill(world_cfg, self.calib.K, W, H)
+        self._in_flight = False
 
     def _upload_gray_textures(self) -> None:
         """Upload the world's grey textures as single-channel GL textures with mipmaps, then drop them.
@@ -91,33 +98,97 @@ class StereoRenderer:
         mujoco.mj_camlight(w.model, w.data)
         return R_wc
 
-    def _cull(self, p_w: np.ndarray, forward_w: np.ndarray) -> None:
-        """Hide terrain tiles and object chunks that lie outside the view cone, or objects beyond their range."""
-        w = self.world
-        rel = w.cull_centres_m - p_w
+    def _in_view(self, p_w: np.ndarray, forward_w: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray):
+        """(k,) which bounding spheres reach into the view cone; and their centres' distances."""
+        rel = centres_m - p_w
         dist = np.linalg.norm(rel, axis=1)
-        r = w.cull_radii_m
-        inside = dist <= r
         ang = np.arccos(np.clip(rel @ forward_w / np.maximum(dist, 1e-9), -1.0, 1.0))
-        in_cone = ang <= self._half_fov_rad + np.arcsin(np.clip(r / np.maximum(dist, 1e-9), 0.0, 1.0))
-        shown = inside | (in_cone & (dist - r <= w.cull_max_range_m))
-        w.model.geom_group[w.cull_geom_ids] = np.where(shown, GROUP_VISIBLE, GROUP_HIDDEN)
+        in_cone = ang <= self._half_fov_rad + np.arcsin(np.clip(radii_m / np.maximum(dist, 1e-9), 0.0, 1.0))
+        return (dist <= radii_m) | in_cone, dist
 
-    def _draw(self, with_depth: bool = False) -> None:
+    def _cull(self, p_w: np.ndarray, forward_w: np.ndarray) -> None:
+        """Show each terrain tile in view at its level of detail, and the ring segments and object chunks that
+        are in view and in range."""
+        w, cfg = self.world, self.world_cfg
+        shown, dist = self._in_view(p_w, forward_w, w.cull_centres_m, w.cull_radii_m)
+        shown &= dist - w.cull_radii_m <= w.cull_max_range_m
+        w.model.geom_group[w.cull_geom_ids] = np.where(shown, GROUP_VISIBLE, GROUP_HIDDEN)
+        t = w.terrain
+        groups = np.full(w.terrain_geom_ids.shape, GROUP_HIDDEN)
+        tiles = np.flatnonzero(self._in_view(p_w, forward_w, t.centres_m, t.radii_m)[0])
+        groups[tiles, t.levels_for(p_w, self.cam_cfg.fx_px, cfg.terrain_lod_error_px)[tiles]] = GROUP_VISIBLE
+        w.model.geom_group[w.terrain_geom_ids] = groups
+
+    def _submit(self, p_w: np.ndarray, R_wb: np.ndarray) -> np.ndarray:
+        """Pose the rig and queue the draw of both eyes, which GL's threads rasterise from here on (glFlush)
+        until the pixels are read. Returns R_wc of the left camera."""
+        from OpenGL import GL
+
+        if self._in_flight:
+            raise RuntimeError("StereoRenderer: a render_frames sequence is in progress; finish or close it first")
+        R_wc = self._pose_rig(np.asarray(p_w, float), np.asarray(R_wb, float))
         self._gl.make_current()
         m, d = self.world.model, self.world.data
         mujoco.mjv_updateScene(m, d, self._opt, self._pert, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
         mujoco.mjr_render(self._rect, self._scene, self._ctx)
-        mujoco.mjr_readPixels(self._rgb, self._depth if with_depth else None, self._rect, self._ctx)
+        GL.glFlush()
+        return R_wc
+
+    def _collect(self, R_wc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The submitted draw as noise-free (left, right) uint8 images with the sky filled in.
+
+        Reads the red channel only (the world is grey, R = G = B): a third of MuJoCo's RGB read-back.
+        """
+        from OpenGL import GL
+
+        self._gl.make_current()
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        H, W2 = self._grey.shape
+        GL.glReadPixels(0, 0, W2, H, GL.GL_RED, GL.GL_UNSIGNED_BYTE, self._grey.ctypes.data_as(ctypes.c_void_p))
+        img = cv2.flip(self._grey, 0)  # GL rows run bottom-up
+        W = self.cam_cfg.width_px
+        return self._sky.fill((img[:, :W], img[:, W:]), R_wc)
 
     def render_clean(self, p_w: np.ndarray, R_wb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Noise-free (left, right) uint8 images with the sky filled in."""
-        R_wc = self._pose_rig(np.asarray(p_w, float), np.asarray(R_wb, float))
-        self._draw()
-        W = self.cam_cfg.width_px
-        img = self._rgb[::-1, :, 0]  # grey world: R = G = B; GL rows run bottom-up
-        left, right = self._sky.fill((img[:, :W], img[:, W:]), R_wc)
-        return left, right
+        return self._collect(self._submit(p_w, R_wb))
+
+    def render_frames(
+        self,
+        times_s: np.ndarray,
+        p_w: np.ndarray,
+        R_wb: np.ndarray,
+        v_w_m_s: np.ndarray | None = None,
+        omega_b_rad_s: np.ndarray | None = None,
+    ) -> Iterator[StereoFrame]:
+        """The frames ``render`` gives at ``times_s`` (N,) for poses p_w (N, 3), R_wb (N, 3, 3), same bytes.
+
+        Pipelined: frame k+1 is drawn before frame k gets its noise and is yielded, so GL's rasteriser
+        threads work while this thread (and the consumer) do. The renderer is busy until the sequence ends
+        or the generator is closed. With motion blur on (several draws per frame) frames are drawn in turn.
+        """
+        times_s = np.asarray(times_s, float)
+        n = len(times_s)
+        p_w, R_wb = np.asarray(p_w, float).reshape(n, 3), np.asarray(R_wb, float).reshape(n, 3, 3)
+        if self.cam_cfg.blur_exposure_s > 0.0:
+            if v_w_m_s is None or omega_b_rad_s is None:
+                raise ValueError("motion blur (blur_exposure_s > 0) needs v_w_m_s and omega_b_rad_s")
+            for k in range(n):
+                yield self.render(float(times_s[k]), p_w[k], R_wb[k], v_w_m_s[k], omega_b_rad_s[k])
+            return
+        if n == 0:
+            return
+        R_wc = self._submit(p_w[0], R_wb[0])
+        try:
+            for k in range(n):
+                self._in_flight = False
+                clean = self._collect(R_wc)
+                if k + 1 < n:
+                    R_wc = self._submit(p_w[k + 1], R_wb[k + 1])
+                    self._in_flight = True
+                yield self.expose(float(times_s[k]), *clean)
+        finally:
+            self._in_flight = False
 
     def render(
         self,
@@ -155,8 +226,8 @@ class StereoRenderer:
 
     def depth(self, p_w: np.ndarray, R_wb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(left, right) depth along each camera's optical axis z_c in metres; inf where nothing was drawn."""
-        self._pose_rig(np.asarray(p_w, float), np.asarray(R_wb, float))
-        self._draw(with_depth=True)
+        self._submit(p_w, R_wb)
+        mujoco.mjr_readPixels(None, self._depth, self._rect, self._ctx)
         n, f = ZNEAR_M, ZFAR_M
         d = self._depth[::-1].astype(np.float64)
         z = (f * n / (f - n)) / (d + 0.5 * (f + n) / (f - n) - 0.5)  # reversed-Z buffer (1 = near, 0 = far)

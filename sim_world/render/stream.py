@@ -33,19 +33,16 @@ def _worker(world_cfg, cam_cfg, terrain_cfg, seed, times_s, p_w, R_wb, v_w, omeg
         from sim_world.terrain import Terrain
 
         with StereoRenderer(world_cfg, cam_cfg, Terrain(terrain_cfg), seed) as renderer:
-            cache = None
             if cache_dir is not None:
                 from sim_world.render.dataset import CleanFrameCache
 
                 cache = CleanFrameCache(renderer, cache_dir)
-            for i, t in enumerate(times_s):
+                frames = (cache.frame(float(t), p_w[i], R_wb[i]) for i, t in enumerate(times_s))
+            else:
+                frames = renderer.render_frames(times_s, p_w, R_wb, v_w, omega_b)  # pipelined
+            for i, f in enumerate(frames):
                 if stop.is_set():
                     return
-                if cache is not None:
-                    f = cache.frame(float(t), p_w[i], R_wb[i])
-                else:
-                    vel = (v_w[i], omega_b[i]) if v_w is not None else (None, None)
-                    f = renderer.render(float(t), p_w[i], R_wb[i], *vel)
                 while not stop.is_set():
                     try:
                         out_q.put(("frame", i, f.left, f.right), timeout=_POLL_S)

@@ -10,6 +10,7 @@ from conftest import R_wb_heading
 
 from sim_world.render import CameraConfig, RenderWorldConfig, StereoRenderer
 from sim_world.render.calibration import make_calibration
+from sim_world.render.world import GROUP_VISIBLE
 
 pytestmark = pytest.mark.render
 
@@ -59,12 +60,14 @@ def test_depth_agrees_with_ray_casting(marker_scene):
     m, d = r.world.model, r.world.data
     R_wc = R_WB @ calib.T_bc[:3, :3]
     p_wc = P_W + R_WB @ calib.T_bc[:3, 3]
+    drawn = np.zeros(6, np.uint8)
+    drawn[[0, GROUP_VISIBLE]] = 1  # what the last render drew: no hidden levels of detail or culled pieces
     rng = np.random.default_rng(0)
     checked = 0
     for u, v in zip(rng.integers(0, 640, 60), rng.integers(240, 480, 60), strict=True):
         ray_c = np.array([(u - calib.cx_px) / calib.fx_px, (v - calib.cy_px) / calib.fy_px, 1.0])
         geom = np.array([-1], np.int32)
-        dist = mujoco.mj_ray(m, d, p_wc, R_wc @ ray_c / np.linalg.norm(ray_c), None, 1, -1, geom)
+        dist = mujoco.mj_ray(m, d, p_wc, R_wc @ ray_c / np.linalg.norm(ray_c), drawn, 1, -1, geom)
         if dist < 0 or not np.isfinite(z_left[v, u]):
             continue
         z_ray = dist / np.linalg.norm(ray_c)

@@ -9,12 +9,18 @@ from sim_world.render.config import CameraConfig, RenderWorldConfig
 from sim_world.render.sensor import SkyFill, expose, frame_rng, unit_noise
 
 
-def test_unit_noise_is_zero_mean_unit_variance_and_symmetric():
+def test_unit_noise_is_white_gaussian_and_repeats_with_its_generator():
     x = unit_noise(np.random.default_rng(1), (1000, 1000)).astype(np.float64)
     assert abs(x.mean()) < 0.005
     assert x.std() == pytest.approx(1.0, abs=0.005)
     assert abs(np.mean(x**3)) < 0.01
-    assert np.mean(x**4) == pytest.approx(3.0 - 0.3, abs=0.05)  # Irwin-Hall n=4: excess kurtosis -6/(5n)
+    assert np.mean(x**4) == pytest.approx(3.0, abs=0.05)  # Gaussian kurtosis
+    assert np.mean(np.abs(x) > 3.0) == pytest.approx(2.7e-3, rel=0.1)  # Gaussian tails
+    for lag in (x[:, 1:] * x[:, :-1], x[1:] * x[:-1], x.ravel()[640:] * x.ravel()[:-640]):  # 4 sigma of N = 1e6
+        assert abs(lag.mean()) < 0.004  # neighbours along rows, columns and at the image width: uncorrelated
+    assert np.array_equal(unit_noise(np.random.default_rng(1), (1000, 1000)), x.astype(np.float32))
+    two = np.random.default_rng(2)
+    assert not np.array_equal(unit_noise(two, (8, 8)), unit_noise(two, (8, 8)))
 
 
 @pytest.mark.parametrize("signal_dn", [20, 100, 200])

@@ -32,6 +32,34 @@ def test_worker_frames_equal_in_process_frames(small_renderer, terrain):
         np.testing.assert_array_equal(f.calib.T_bc, g.calib.T_bc)
 
 
+def test_pipelined_frames_equal_frame_by_frame_and_hold_the_renderer(small_renderer):
+    r = small_renderer
+    gen = r.render_frames(TIMES, P_W, R_WB)
+    first = next(gen)
+    with pytest.raises(RuntimeError, match="render_frames sequence is in progress"):
+        r.render(0.5, P_W[0], R_WB[0])  # frame 1 is being drawn
+    frames = [first, *gen]
+    for f, t, p, R in zip(frames, TIMES, P_W, R_WB, strict=True):
+        g = r.render(t, p, R)
+        assert f.t_s == t and f.left.tobytes() == g.left.tobytes() and f.right.tobytes() == g.right.tobytes()
+    gen = r.render_frames(TIMES, P_W, R_WB)
+    next(gen)
+    gen.close()  # closing early frees the renderer
+    r.render(0.0, P_W[0], R_WB[0])
+    assert list(r.render_frames(TIMES[:0], P_W[:0], R_WB[:0])) == []
+
+
+def test_pipelined_frames_with_motion_blur_equal_frame_by_frame(terrain):
+    cam = CameraConfig(blur_exposure_s=0.01, blur_samples=2)
+    v, w = np.tile([5.0, 0.0, 0.0], (3, 1)), np.tile([0.0, 0.0, 0.5], (3, 1))
+    with StereoRenderer(WORLD, cam, terrain, seed=11) as r:
+        frames = list(r.render_frames(TIMES, P_W, R_WB, v, w))
+        for k, f in enumerate(frames):
+            assert f.left.tobytes() == r.render(TIMES[k], P_W[k], R_WB[k], v[k], w[k]).left.tobytes()
+        with pytest.raises(ValueError, match="needs v_w_m_s and omega_b_rad_s"):
+            list(r.render_frames(TIMES, P_W, R_WB))
+
+
 def test_closing_the_stream_early_stops_the_worker(terrain):
     gen = stream_frames(
         WORLD,
