@@ -27,7 +27,7 @@ class RenderWorldConfig:
     # A tile is drawn at the coarsest level whose height error looks at most this large; 0: always every sample.
     terrain_lod_error_px: float = field(default=0.5, metadata={"range": (0.0, 100.0)})
     ring: bool = True  # coarse outer terrain ring for the horizon
-    # Texture minification: "trilinear" (GL default, smooth) or "bilinear" (nearest mip level: ~1.5x faster on
+    # Texture minification: "trilinear" (GL default, smooth) or "bilinear" (nearest mip level: about 5% faster on
     # llvmpipe from 150 m, with faint bands where the mip level changes).
     texture_filter: Literal["trilinear", "bilinear"] = "trilinear"
     sun_azimuth_deg: float = field(default=135.0, metadata={"range": (-360.0, 360.0)})  # from east, ccw

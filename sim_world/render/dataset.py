@@ -73,8 +73,9 @@ def read_frame(mav0: str | Path, t_s: float, calib: StereoCalibration) -> Stereo
 
 
 class CleanFrameCache:
-    """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain and the pose, so that
-    runs that differ only in seed or estimator settings render each pose once; noise is added on reading."""
+    """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain, the renderer's source
+    code and the pose, so that runs that differ only in seed or estimator settings render each pose once;
+    noise is added on reading."""
 
     def __init__(self, renderer: StereoRenderer, root: str | Path = ".cache/render/frames") -> None:
         self.renderer = renderer
@@ -83,8 +84,10 @@ class CleanFrameCache:
         world = to_dict(renderer.world_cfg)
         world.pop("cache_dir")
         terrain = to_dict(renderer.terrain_cfg)
-        key = hashlib.sha256(json.dumps([world, geometry, terrain], sort_keys=True).encode()).hexdigest()[:16]
-        self.dir = Path(root) / key
+        h = hashlib.sha256(json.dumps([world, geometry, terrain], sort_keys=True).encode())
+        for src in sorted(Path(__file__).parent.glob("*.py")):  # a change to how images are made renders anew
+            h.update(src.read_bytes())
+        self.dir = Path(root) / h.hexdigest()[:16]
 
     def frame(self, t_s: float, p_w: np.ndarray, R_wb: np.ndarray) -> StereoFrame:
         """The noisy frame at ``t_s``: clean images from the cache (rendered and stored on a miss)."""
