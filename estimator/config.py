@@ -70,6 +70,11 @@ class GpsConfig:
     recovery_rejections: int = field(default=5, metadata={"range": (0, None)})  # 0: no recovery reset
     recovery_max_h_acc_m: float = field(default=5.0, metadata={"range": _POS})
     recovery_min_outage_s: float = field(default=5.0, metadata={"range": (0.0, None)})
+    # A lock-out ends in a reset too: trusted fixes rejected for recovery_lockout_s since the last accepted one,
+    # however the streak began (a state dragged off by a bad VO run, with GPS never lost). Longer than a
+    # multipath episode (15-20 s in the gps_multipath scenario), which must only be rejected; PX4 EKF2 resets
+    # after 7 s (EKF2_RESET_TIMEOUT_MAX).
+    recovery_lockout_s: float = field(default=30.0, metadata={"range": _POS})
     # Optional GPS position-error state (beyond the paper, off by default): the receiver's slowly wandering
     # north/east error as first-order Gauss-Markov, stationary 1-sigma bias_sigma_m [m] per axis, correlation
     # time bias_tau_s [s]. With it on, a fix's white sigma is sqrt(sigma^2 - bias_sigma_m^2) of its (floored,

@@ -95,7 +95,8 @@ def update_gps(
 
     A drifted state after a long outage makes the returning fixes fail the 0.95 gate for ever. A streak of
     ``recovery_rejections`` trusted fixes that began ``recovery_min_outage_s`` or more after the last accepted
-    one ends in a reset to GPS; a multipath jump, which starts right after accepted fixes, is only rejected.
+    one ends in a reset to GPS; a multipath jump, which starts right after accepted fixes, is only rejected,
+    unless the rejections last ``recovery_lockout_s``: then the state, not GPS, is what went wrong.
     """
     t_bg = np.asarray(cfg.t_bg_m, float)
     x_new, P_new, rec = helper.update(x, P, gps_model(x, obs, t_bg, gate))
@@ -105,7 +106,8 @@ def update_gps(
         return x, P, rec
     g = x.gps
     armed = g.armed if g.rejections else obs.t_s - g.last_accept_t_s >= cfg.recovery_min_outage_s
-    if not armed or g.rejections + 1 < cfg.recovery_rejections:
+    locked_out = obs.t_s - g.last_accept_t_s >= cfg.recovery_lockout_s
+    if not (armed or locked_out) or g.rejections + 1 < cfg.recovery_rejections:
         return x._replace(gps=GpsRecovery(g.rejections + 1, g.last_accept_t_s, armed)), P, rec
     x_reset, P_reset = reset_to_gps(helper, x._replace(gps=GpsRecovery(0, obs.t_s, False)), P, obs, t_bg)
     return x_reset, P_reset, dataclasses.replace(rec, accepted=True, reason="reset")

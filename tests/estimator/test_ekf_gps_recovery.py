@@ -1,7 +1,8 @@
 """GPS back after a 120 s outage with a noisy, drifting IMU (beyond the paper): the recovery reset brings
 the error under 3 m within 10 s; a naive filter (no reset) keeps rejecting GPS. A multipath jump with good
-reported accuracy is rejected by the chi-square gate and does not trigger the reset. The recovery also works
-with the GPS-error state (``gps.bias_state``) on Gauss-Markov GPS errors."""
+reported accuracy is rejected by the chi-square gate and does not trigger the reset, unless the rejections
+last ``recovery_lockout_s``. The recovery also works with the GPS-error state (``gps.bias_state``) on
+Gauss-Markov GPS errors."""
 
 from __future__ import annotations
 
@@ -76,3 +77,23 @@ def test_multipath_jump_is_rejected_not_reset_to() -> None:
     jump = [u for u in result.updates if u.sensor == "gps" and 15.5 < u.t_s < 30.0]
     assert np.mean([not u.accepted for u in jump]) > 0.9
     assert horizontal.max() < 2.0
+
+
+def test_a_lasting_lockout_ends_in_a_reset() -> None:
+    """GPS rejected for 30 s since the last accepted fix (here a lasting offset; in flight a state dragged off
+    by bad VO, GPS never lost) is taken back; switched off, the filter stays locked out."""
+    sc = SyntheticConfig(duration_s=80.0, seed=8, gps_jump=(15.0, 80.0, 8.0, -6.0, 4.0))
+    flight = generate(sc)
+    nominal = matching_config(sc)
+    for lockout_s, resets in ((30.0, True), (1e6, False)):
+        cfg = load(EkfConfig, merge(to_dict(nominal), {"gps": {"recovery_lockout_s": lockout_s}}))
+        result = run_estimator(flight.records, cfg)
+        gps = [u for u in result.updates if u.sensor == "gps"]
+        reset_t = [u.t_s for u in gps if u.reason == "reset"]
+        after = [u.accepted for u in gps if u.t_s > 55.0]
+        if resets:
+            last_ok = max(u.t_s for u in gps if u.accepted and u.reason != "reset" and u.t_s < reset_t[0])
+            assert 30.0 <= reset_t[0] - last_ok < 31.0
+            assert np.mean(after) > 0.85  # GPS followed again
+        else:
+            assert reset_t == [] and np.mean(after) < 0.1
