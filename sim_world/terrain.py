@@ -1,5 +1,5 @@
 """Terrain geometry: one seeded height function, sampled once into the grid that is the single source
-of truth for height above ground (trajectory planning) and for the MuJoCo heightfield (physics, renderer).
+of truth for height above ground (trajectory planning) and for the MuJoCo heightfield (physics) and the render meshes.
 
 World frame ``w`` is ENU with its origin at the take-off point, so ``height_m(0, 0) == 0``.
 """
