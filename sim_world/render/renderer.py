@@ -98,7 +98,9 @@ class StereoRenderer:
         mujoco.mj_camlight(w.model, w.data)
         return R_wc
 
-    def _in_view(self, p_w: np.ndarray, forward_w: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray):
+    def _in_view(
+        self, p_w: np.ndarray, forward_w: np.ndarray, centres_m: np.ndarray, radii_m: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(k,) which bounding spheres reach into the view cone; and their centres' distances."""
         rel = centres_m - p_w
         dist = np.linalg.norm(rel, axis=1)
