@@ -22,6 +22,7 @@ from sim_world.render.calibration import make_calibration
 from sim_world.render.config import CameraConfig, RenderWorldConfig
 from sim_world.render.gl import create_context
 from sim_world.render.sensor import SkyFill, expose, frame_rng
+from sim_world.render.terrain_mesh import box_sphere
 from sim_world.render.world import GROUP_HIDDEN, GROUP_VISIBLE, ZFAR_M, ZNEAR_M, build_world
 from sim_world.terrain import Terrain
 
@@ -69,6 +70,7 @@ class StereoRenderer:
 
         min_filter = GL.GL_LINEAR_MIPMAP_NEAREST if self.world_cfg.texture_filter == "bilinear" else None
         GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)  # for the one-channel read-back in _collect
         for tex_id, img in self.world.gray_textures.items():
             GL.glBindTexture(GL.GL_TEXTURE_2D, int(self._ctx.texture[tex_id]))
             h, w = img.shape
@@ -117,7 +119,7 @@ class StereoRenderer:
         w.model.geom_group[w.cull_geom_ids] = np.where(shown, GROUP_VISIBLE, GROUP_HIDDEN)
         t = w.terrain
         groups = np.full(w.terrain_geom_ids.shape, GROUP_HIDDEN)
-        tiles = np.flatnonzero(self._in_view(p_w, forward_w, t.centres_m, t.radii_m)[0])
+        tiles = np.flatnonzero(self._in_view(p_w, forward_w, *box_sphere(t.box_lo_m, t.box_hi_m))[0])
         groups[tiles, t.levels_for(p_w, self.cam_cfg.fx_px, cfg.terrain_lod_error_px)[tiles]] = GROUP_VISIBLE
         w.model.geom_group[w.terrain_geom_ids] = groups
 
@@ -144,7 +146,6 @@ class StereoRenderer:
         from OpenGL import GL
 
         self._gl.make_current()
-        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
         H, W2 = self._grey.shape
         GL.glReadPixels(0, 0, W2, H, GL.GL_RED, GL.GL_UNSIGNED_BYTE, self._grey.ctypes.data_as(ctypes.c_void_p))
         img = cv2.flip(self._grey, 0)  # GL rows run bottom-up
@@ -173,10 +174,9 @@ class StereoRenderer:
         n = len(times_s)
         p_w, R_wb = np.asarray(p_w, float).reshape(n, 3), np.asarray(R_wb, float).reshape(n, 3, 3)
         if self.cam_cfg.blur_exposure_s > 0.0:
-            if v_w_m_s is None or omega_b_rad_s is None:
-                raise ValueError("motion blur (blur_exposure_s > 0) needs v_w_m_s and omega_b_rad_s")
             for k in range(n):
-                yield self.render(float(times_s[k]), p_w[k], R_wb[k], v_w_m_s[k], omega_b_rad_s[k])
+                motion = [None if a is None else a[k] for a in (v_w_m_s, omega_b_rad_s)]
+                yield self.render(float(times_s[k]), p_w[k], R_wb[k], *motion)
             return
         if n == 0:
             return

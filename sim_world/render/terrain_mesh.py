@@ -93,13 +93,16 @@ def decimation_error_m(heights_m: np.ndarray, step: int) -> float:
     return float(np.abs(approx - H[:-1, :-1]).max())
 
 
+def box_sphere(lo_m: np.ndarray, hi_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Centre(s) and radius (radii) of the sphere around axis-aligned box(es) with corners lo_m, hi_m (..., 3)."""
+    return 0.5 * (lo_m + hi_m), 0.5 * np.linalg.norm(hi_m - lo_m, axis=-1)
+
+
 @dataclass(frozen=True)
 class TerrainLod:
     """Terrain tiles (rows south to north, then columns west to east) at ``levels`` levels of detail."""
 
     geom_names: tuple[tuple[str, ...], ...]  # [tile][level]; level 0 has every sample
-    centres_m: np.ndarray  # (tiles, 3) bounding-sphere centres
-    radii_m: np.ndarray  # (tiles,)
     box_lo_m: np.ndarray  # (tiles, 3) bounding box corners
     box_hi_m: np.ndarray  # (tiles, 3)
     error_m: np.ndarray  # (tiles, levels) largest height error of each level
@@ -144,8 +147,6 @@ def add_terrain(spec: mujoco.MjSpec, terrain: Terrain, tiles: int, levels: int, 
     hi = np.array([[xs[-1], ys[-1], block.max()] for _, xs, ys, block in blocks])
     return TerrainLod(
         geom_names=tuple(names),
-        centres_m=0.5 * (lo + hi),
-        radii_m=0.5 * np.linalg.norm(hi - lo, axis=1),
         box_lo_m=lo,
         box_hi_m=hi,
         error_m=error,

@@ -12,7 +12,7 @@ import numpy as np
 
 from sim_world.render.config import CameraConfig, RenderWorldConfig
 from sim_world.render.objects import MATERIALS, MergedMesh, build_objects
-from sim_world.render.terrain_mesh import TerrainLod, add_grid_mesh, add_terrain
+from sim_world.render.terrain_mesh import TerrainLod, add_grid_mesh, add_terrain, box_sphere
 from sim_world.render.texture import build_look
 from sim_world.terrain import Terrain
 
@@ -91,7 +91,8 @@ def _add_ring(
             H = terrain.continuous_height_m(X, Y) - _RING_DROP_M
             add_grid_mesh(spec, f"{name}_{k}", seg_x, seg_y, H, "ring", c.size_m)
             lo, hi = np.array([seg_x[0], seg_y[0], H.min()]), np.array([seg_x[-1], seg_y[-1], H.max()])
-            out.append((f"{name}_{k}", 0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo))))
+            centre, radius = box_sphere(lo, hi)
+            out.append((f"{name}_{k}", centre, float(radius)))
     return out
 
 
