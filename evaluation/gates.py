@@ -15,6 +15,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from evaluation.metrics import UPDATE_NUMBERS, WINDOW_NUMBERS
 from measurements.config import ConfigError, load
 
 
@@ -36,7 +37,24 @@ def load_gates(data: Any, path: str = "gates") -> list[Gate]:
     """Gates from a YAML list of mappings; errors name the entry (``gates[2].comparison: ...``)."""
     if not isinstance(data, list):
         raise ConfigError(f"{path}: expected a list of gates, got {type(data).__name__}")
-    return [load(Gate, g, f"{path}[{i}]") for i, g in enumerate(data)]
+    gates = [load(Gate, g, f"{path}[{i}]") for i, g in enumerate(data)]
+    for i, g in enumerate(gates):
+        if not is_window_number(g.metric):
+            raise ConfigError(
+                f"{path}[{i}].metric: {g.metric!r} is not a number of a window; metrics: {', '.join(WINDOW_NUMBERS)},"
+                f" updates.<sensor>.{{{','.join(UPDATE_NUMBERS)}}}, updates.<sensor>.rejected.<reason>"
+            )
+        if g.ratio_to == g.variant:
+            raise ConfigError(f"{path}[{i}].ratio_to: {g.ratio_to!r} is the gate's own variant (the ratio is 1)")
+    return gates
+
+
+def is_window_number(metric: str) -> bool:
+    """Whether ``metric`` is the dotted path of a number that every window dict has (or may have: updates)."""
+    parts = metric.split(".")
+    if parts[0] == "updates":
+        return (len(parts) == 3 and parts[2] in UPDATE_NUMBERS) or (len(parts) == 4 and parts[2] == "rejected")
+    return metric in WINDOW_NUMBERS
 
 
 def _lookup(variants: Mapping[str, Mapping], variant: str, window: str, metric: str) -> float | None:

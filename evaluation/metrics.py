@@ -20,6 +20,14 @@ from measurements import EstimateTrack, UpdateRecord
 AXES = ("x", "y", "z")
 DEFAULT_SEGMENT_FRACTIONS = (0.1, 0.2, 0.3, 0.4, 0.5)
 FULL_WINDOW = "full"
+# The numbers of a window dict, by dotted path (what a gate may read; a test keeps this list and
+# window_metrics in step), and those of each sensor's ``updates.<sensor>`` (plus ``rejected.<reason>``).
+WINDOW_NUMBERS = (
+    *("t0", "t1", "ate_rmse_m", "nees_pos_mean", "n_samples", "max_error_m", "rmse_horizontal_m"),
+    *("rpe_drift_pct", "nees_n_eff"),
+    *(f"{k}.{a}" for k in ("rmse_m", "within_3sigma") for a in AXES),
+)
+UPDATE_NUMBERS = ("n", "accepted", "acceptance_rate", "nis_mean", "nis_dof")
 
 
 def make_windows(

@@ -1,7 +1,8 @@
 """``python -m scenarios.run NAME_OR_FILE``: simulate, estimate, score and report in one go.
 
-A thin CLI over :func:`scenarios.runner.run_scenario`. Exit codes (DESIGN.md §3): 0 every gate passes,
-1 a gate failed, 2 bad usage or a bad scenario.
+A thin CLI over :func:`scenarios.runner.run_scenario`. Exit codes (DESIGN.md §3, ``measurements.cli``):
+0 every gate passes, 1 a gate failed, 2 bad usage or a bad scenario (every check runs before the
+simulation), 3 an internal error (one line naming the traceback's log file), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -10,11 +11,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from measurements.cli import EXIT_GATE_FAILED, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, guarded
 from measurements.config import ConfigError
 from scenarios.spec import VARIANTS, load_scenario
 from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
 
-EXIT_OK, EXIT_GATE_FAILED, EXIT_USAGE = 0, 1, 2
+__all__ = ["EXIT_GATE_FAILED", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_USAGE", "main"]
+PROG = "python -m scenarios.run"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,7 +28,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m scenarios.run", description=__doc__.split("\n")[0])
+    p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("scenario", nargs="?", help="a name from scenarios/ (see --list) or a scenario file path")
     p.add_argument("--list", action="store_true", help="list the known scenarios and exit")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
@@ -49,6 +52,10 @@ def list_scenarios() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    return guarded(lambda: _main(argv), PROG)
+
+
+def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if args.list:
         print(list_scenarios())
@@ -64,6 +71,8 @@ def main(argv: list[str] | None = None) -> int:
             bad = [v for v in variants if v not in VARIANTS]
             if bad or not variants:
                 raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(VARIANTS)}")
+        if args.out is not None and args.out.exists() and not args.out.is_dir():
+            raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE

@@ -6,6 +6,7 @@ core) and a fan-out hands each frame to every VO variant, each in its own thread
 
 from __future__ import annotations
 
+import shutil
 import threading
 import time
 from dataclasses import dataclass, replace
@@ -22,6 +23,7 @@ from evaluation.metrics_json import write_metrics_json
 from evaluation.pipeline import evaluate_run
 from evaluation.report import write_report
 from measurements import so3
+from measurements.paths import check_name, inside
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
 from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
@@ -49,8 +51,14 @@ class RunResult:
     summary: str
 
 
+RUNS_ROOT = Path("runs")
+
+
 def default_out_dir(name: str) -> Path:
-    return Path("runs") / name / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    """``runs/<name>/<utc time>/``, checked to lie inside ``runs/`` (the name is a safe slug)."""
+    out = RUNS_ROOT / check_name(name) / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    inside(RUNS_ROOT, out)
+    return out
 
 
 def configure_estimator(scenario: Scenario, ds: Dataset):
@@ -88,9 +96,21 @@ def evaluation_origin(
 
 
 def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
+    """One run into ``options.out_dir``; a run folder this call created is removed again if the run does not
+    finish (an error, Ctrl-C), so that no half run folder is left."""
+    out_dir = Path(options.out_dir) if options.out_dir else default_out_dir(scenario.name)
+    existed = out_dir.exists()
+    try:
+        return _run(scenario, options, out_dir)
+    except BaseException:
+        if not existed and out_dir.is_dir():
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise
+
+
+def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     wall0 = time.perf_counter()
     variants = options.variants or scenario.variants
-    out_dir = Path(options.out_dir) if options.out_dir else default_out_dir(scenario.name)
     stage: dict[str, float] = {}
 
     root, _ = ensure_dataset(scenario.sim, options.cache_root, use_cache=options.use_cache, progress=options.progress)

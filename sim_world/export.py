@@ -2,12 +2,14 @@
 
 The EuRoC-layout folder of DESIGN.md §3 (``sim_world.dataset``). Datasets are cached by a hash of
 everything that made them (resolved scenario, seed, simulator source): :func:`ensure_dataset` returns the
-cached folder when its stamp matches, else simulates and writes it (into a temporary folder, renamed).
+cached folder when its stamp matches and its files match their manifest (``sim_world.manifest``), else
+simulates and writes it (into a temporary folder, renamed). Exit codes as ``scenarios.run`` (no 1).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import tempfile
@@ -19,9 +21,12 @@ import numpy as np
 import yaml
 
 from measurements import GroundTruthTrack, StereoFrame
+from measurements.cli import EXIT_OK, EXIT_USAGE, guarded
 from measurements.config import ConfigError, to_dict
 from measurements.io import atomic_write_text
+from measurements.paths import folder_mode, inside
 from sim_world import dataset
+from sim_world.manifest import manifest_problem, write_manifest
 from sim_world.render.calibration import calibration_yaml
 from sim_world.render.poses import poses_at
 from sim_world.simulate import Simulation, simulate
@@ -95,16 +100,21 @@ def ensure_dataset(
     """The dataset folder for ``spec`` from the cache, or simulated now (then the Simulation is returned too)."""
     key = spec.content_hash()
     root = Path(cache_root) / f"{spec.name}-{key}"
+    inside(cache_root, root)  # the name is a safe slug (sim_world.spec); this is the second lock
     if use_cache and (root / STAMP).is_file() and (root / STAMP).read_text().strip() == key:
-        return root, None
+        if (problem := manifest_problem(root)) is None:
+            return root, None
+        print(f"dataset cache: {root}: {problem}; simulating it again", file=sys.stderr)
     sim = simulate(spec, progress=progress)
     root.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{root.name}.", dir=root.parent))
     try:
+        os.chmod(tmp, folder_mode())  # mkdtemp makes 0700; readable by the group as a run folder is
         write_dataset(sim, tmp)
+        write_manifest(tmp)
         atomic_write_text(tmp / STAMP, key + "\n")
         if root.exists():
-            shutil.rmtree(root)
+            shutil.rmtree(inside(cache_root, root))
         tmp.rename(root)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -112,8 +122,15 @@ def ensure_dataset(
     return root, sim
 
 
+PROG = "python -m sim_world.export"
+
+
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sim_world.export", description=__doc__.split("\n")[0])
+    return guarded(lambda: _main(argv), PROG)
+
+
+def _main(argv: list[str] | None) -> int:
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("scenario", help="scenario name (scenarios/<name>.yaml) or path to a scenario file")
     p.add_argument("--out", type=Path, required=True, help="dataset folder to write")
     p.add_argument("--images", action="store_true", help="also render and write cam0/cam1 PNG images")
@@ -122,9 +139,11 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     try:
         spec = load_sim_spec(read_scenario_file(find_scenario(args.scenario)), seed=args.seed)
+        if args.out.exists() and not args.out.is_dir():
+            raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     sim = simulate(spec, progress=not args.no_progress)
     args.out.mkdir(parents=True, exist_ok=True)
     write_dataset(sim, args.out, images=args.images, progress=not args.no_progress)
@@ -135,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
         f" tracking RMSE {sim.flight.tracking.position_rmse_m:.3f} m;"
         f" flight {sim.timing_s['flight_s']:.1f} s, sensors {sim.timing_s['sensors_s']:.1f} s"
     )
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

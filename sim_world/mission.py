@@ -185,6 +185,10 @@ def load_mission(data: dict[str, Any] | None, path: str = "mission") -> MissionC
 
     Raises ``ConfigError`` naming the bad key path (unknown key, unknown preset, bad segment type or value).
     """
+    if data is not None and not isinstance(data, dict):
+        raise ConfigError(
+            f"{path}: expected a mapping such as {{preset: NAME}}, got {type(data).__name__} {data!r:.40}"
+        )
     data = dict(data or {})
     if "preset" in data:
         name = data.pop("preset")

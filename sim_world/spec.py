@@ -17,11 +17,13 @@ from typing import Any, Literal
 import yaml
 
 from measurements.config import ConfigError, load, to_dict
+from measurements.paths import check_folder_under, check_name
 from sim_world.mission import MissionConfig, load_mission
 from sim_world.render.config import CameraConfig, RenderWorldConfig
-from sim_world.sensors.events import load_event
+from sim_world.sensors.events import check_timeline, load_event
 from sim_world.sensors.suite import SensorSuiteConfig, load_suite_config
 from sim_world.terrain import TerrainConfig
+from sim_world.trajectory import planned_duration_s
 
 SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 RUNNER_KEYS = frozenset({"estimator", "vo", "variants", "gates"})
@@ -94,9 +96,7 @@ def load_sim_spec(data: dict[str, Any], *, seed: int | None = None) -> SimSpec:
     for key in ("name", "mission"):
         if key not in data:
             raise ConfigError(f"{key}: required key is missing")
-    name = data["name"]
-    if not isinstance(name, str) or not name:
-        raise ConfigError(f"name: expected a non-empty string, got {name!r}")
+    name = check_name(data["name"], "name")
     description = data.get("description", "")
     if not isinstance(description, str):
         raise ConfigError("description: expected a string")
@@ -104,6 +104,7 @@ def load_sim_spec(data: dict[str, Any], *, seed: int | None = None) -> SimSpec:
     if isinstance(spec_seed, bool) or not isinstance(spec_seed, int) or spec_seed < 0:
         raise ConfigError(f"seed: expected a non-negative integer, got {spec_seed!r}")
     world = load(WorldSpec, data.get("world"), "world")
+    check_folder_under(world.render.cache_dir, ".cache", "world.render.cache_dir")
     mission = load_mission(data["mission"], "mission")
     sensors_data = data.get("sensors") or {}
     if not isinstance(sensors_data, dict):
@@ -114,6 +115,7 @@ def load_sim_spec(data: dict[str, Any], *, seed: int | None = None) -> SimSpec:
     if not isinstance(timeline_data, list):
         raise ConfigError("timeline: expected a list of events")
     timeline = tuple(load_event(e, f"timeline[{i}]") for i, e in enumerate(timeline_data))
+    check_timeline(timeline, planned_duration_s(mission), "timeline")
     rate = data.get("physics_rate_hz", 500.0)
     if isinstance(rate, bool) or not isinstance(rate, int | float) or not 200.0 <= rate <= 4000.0:
         raise ConfigError(f"physics_rate_hz: {rate!r} is out of range [200, 4000]")
@@ -134,17 +136,21 @@ def _load_suite(data: dict[str, Any]) -> SensorSuiteConfig:
 
 
 def find_scenario(name_or_file: str) -> Path:
-    """A scenario name from ``scenarios/`` or a path to any scenario file."""
+    """A scenario file: a path (it has a folder part or a ``.yaml``/``.yml`` suffix) is taken as given; anything
+    else is a name, looked up among ``known_scenarios()`` (never resolved as a path under ``scenarios/``)."""
     p = Path(name_or_file)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
-            raise ConfigError(f"{name_or_file}: no such scenario file")
-        return p
-    candidate = SCENARIO_DIR / f"{name_or_file}.yaml"
-    if candidate.is_file():
-        return candidate
+    if len(p.parts) > 1 or p.suffix in (".yaml", ".yml"):
+        try:
+            if p.is_file():
+                return p
+        except OSError as e:  # e.g. a name too long for the file system
+            raise ConfigError(f"{_shorten(name_or_file)}: cannot read: {e.strerror}") from None
+        raise ConfigError(f"{_shorten(name_or_file)}: no such scenario file")
+    if name_or_file in known_scenarios():
+        return SCENARIO_DIR / f"{name_or_file}.yaml"
+    hint = f" (for the file, give ./{name_or_file})" if _is_file(p) else ""
     known = ", ".join(known_scenarios())
-    raise ConfigError(f"unknown scenario {name_or_file!r}; known scenarios: {known}")
+    raise ConfigError(f"unknown scenario {_shorten(name_or_file)!r}{hint}; known scenarios: {known}")
 
 
 def known_scenarios() -> list[str]:
@@ -153,9 +159,24 @@ def known_scenarios() -> list[str]:
 
 def read_scenario_file(path: Path) -> dict[str, Any]:
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{path}: not a text (UTF-8) file: byte {e.start} is {e.object[e.start]:#04x}") from None
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read: {e.strerror}") from None
     except yaml.YAMLError as e:
-        raise ConfigError(f"{path}: not valid YAML: {e}") from None
+        raise ConfigError(f"{path}: not valid YAML: {' '.join(str(e).split())}") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: a scenario file must be a mapping")
     return data
+
+
+def _is_file(p: Path) -> bool:
+    try:
+        return p.is_file()
+    except OSError:
+        return False
+
+
+def _shorten(text: str, limit: int = 80) -> str:
+    return text if len(text) <= limit else f"{text[: limit - 3]}..."

@@ -103,6 +103,14 @@ class Reference:
         return R_wB, omega, np.gradient(omega, self.dt_s, axis=0)
 
 
+def planned_duration_s(mission: MissionConfig, rate_hz: float = 50.0) -> float:
+    """The flight's duration [s] from the mission alone (the planner's raw path; no terrain, no physics).
+
+    Cheap (a coarse ``rate_hz``) and within a few samples of the flown duration: for checks at load time.
+    """
+    return (len(_Planner(mission, 1.0 / rate_hz).run()[4]) - 1) / rate_hz
+
+
 def plan_reference(mission: MissionConfig, terrain: Terrain, rate_hz: float, rest_height_m: float) -> Reference:
     """Sample the mission's reference at ``rate_hz`` for a vehicle whose origin rests ``rest_height_m`` up."""
     dt = 1.0 / rate_hz

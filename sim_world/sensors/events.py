@@ -6,6 +6,7 @@ Recovery is the end of the window. The sensor models pick the event types that c
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -14,6 +15,7 @@ import numpy as np
 
 from measurements.config import ConfigError, load
 
+END_MARGIN_S = 1.0  # an event starts at least this long before the flight ends
 _NONNEG = {"range": (0.0, None)}
 _PROB = {"range": (0.0, 1.0)}
 
@@ -109,6 +111,24 @@ def load_event(data: Any, path: str = "") -> Event:
     if event.t1_s is not None and event.t1_s <= event.t0_s:
         raise ConfigError(f"{where}.t1_s: {event.t1_s} must be after t0_s = {event.t0_s}")
     return event
+
+
+def check_timeline(events: tuple[Event, ...], flight_s: float, path: str = "timeline") -> None:
+    """Reject, at load, an event that starts less than ``END_MARGIN_S`` before the end of the ``flight_s``
+    flight (the planner's duration, within a few samples of the flown one), and GPS outages that overlap one
+    another (each outage is its own scoring window)."""
+    for i, e in enumerate(events):
+        if e.t0_s > flight_s - END_MARGIN_S:
+            raise ConfigError(
+                f"{path}[{i}].t0_s: {e.t0_s} s is after the end of the flight: the mission lasts {flight_s:.1f} s"
+                f" (an event must start at least {END_MARGIN_S:g} s before its end)"
+            )
+    outages = sorted(
+        (e.t0_s, math.inf if e.t1_s is None else e.t1_s, i) for i, e in enumerate(events) if isinstance(e, GpsOutage)
+    )
+    for (_, end_a, a), (t0_b, _, b) in itertools.pairwise(outages):
+        if t0_b < end_a:
+            raise ConfigError(f"{path}[{b}]: this gps_outage overlaps {path}[{a}]; merge them or move one")
 
 
 def of_type(events: tuple[Event, ...] | list[Event], cls: type) -> list:

@@ -1,0 +1,44 @@
+"""What the command-line tools share: their exit codes, and one line on stderr instead of a traceback.
+
+Exit codes (README, "Exit codes"): 0 success, 1 a gate failed (the runner only), 2 bad usage or a bad
+input file, 3 an internal error (a bug: the message says where its traceback was written), 130 interrupted
+(Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import time
+import traceback
+from collections.abc import Callable
+from pathlib import Path
+
+EXIT_OK, EXIT_GATE_FAILED, EXIT_USAGE, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+
+
+def guarded(main: Callable[[], int], prog: str) -> int:
+    """``main()``'s exit code; Ctrl-C is one line and 130, an unexpected exception one line and 3 with its
+    traceback saved to a log file that the line names."""
+    try:
+        return main()
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as e:  # an internal error: never a traceback on the terminal, never exit 1
+        log = _save_traceback(prog)
+        first = (str(e).strip().splitlines() or [""])[0][:200]
+        print(
+            f"{prog}: internal error: {type(e).__name__}: {first} (traceback in {log}; please report it)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
+
+
+def _save_traceback(prog: str) -> Path:
+    stem = f"mavfusion-{prog.split()[-1].replace('.', '_')}-{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
+    fd, path = tempfile.mkstemp(prefix=stem + "-", suffix=".log")
+    with os.fdopen(fd, "w") as f:
+        f.write(traceback.format_exc())
+    return Path(path)
