@@ -13,8 +13,9 @@ from pathlib import Path
 
 from measurements.cli import EXIT_GATE_FAILED, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, guarded
 from measurements.config import ConfigError
-from scenarios.spec import VARIANTS, load_scenario
-from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
+
+# The heavy modules (simulator, renderer, estimator) are imported inside guarded(), so that a Ctrl-C while they
+# load is the same one line and exit 130.
 
 __all__ = ["EXIT_GATE_FAILED", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_USAGE", "main"]
 PROG = "python -m scenarios.run"
@@ -28,6 +29,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from scenarios.spec import VARIANTS
+
     p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("scenario", nargs="?", help="a name from scenarios/ (see --list) or a scenario file path")
     p.add_argument("--list", action="store_true", help="list the known scenarios and exit")
@@ -41,6 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def list_scenarios() -> str:
+    from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
+
     lines = []
     for name in known_scenarios():
         try:
@@ -56,6 +61,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
+    from scenarios.spec import VARIANTS, load_scenario
+    from sim_world.spec import known_scenarios
+
     args = build_parser().parse_args(argv)
     if args.list:
         print(list_scenarios())

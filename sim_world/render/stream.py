@@ -4,8 +4,13 @@ so that rendering overlaps estimation on the second core.
 
 from __future__ import annotations
 
+import atexit
 import multiprocessing as mp
+import os
 import queue as queue_mod
+import signal
+import threading
+import time
 import traceback
 from collections.abc import Iterator
 
@@ -18,13 +23,41 @@ from sim_world.render.gl import GLUnavailableError
 from sim_world.terrain import TerrainConfig
 
 _POLL_S = 0.5
+_PARENT_POLL_S = 0.2
+# Workers started here and not yet joined, with their queues and event: held so that an exception that
+# unwinds the consumer (Ctrl-C) cannot free them, which unlinks their semaphores while a worker may still be
+# starting up and about to open them (it would fail with a traceback of its own).
+_LIVE: dict = {}
+
+
+@atexit.register  # runs before multiprocessing's own exit handler (which unlinks the semaphores)
+def _end_live_workers() -> None:
+    for proc in list(_LIVE):
+        proc.terminate()
+    for proc in list(_LIVE):
+        proc.join(timeout=2.0)
 
 
 class RenderWorkerError(RuntimeError):
     """The render worker failed; the message carries its traceback."""
 
 
-def _worker(world_cfg, cam_cfg, terrain_cfg, seed, times_s, p_w, R_wb, v_w, omega_b, out_q, stop, cache_dir) -> None:
+def _exit_when_orphaned(parent_pid: int) -> None:
+    """Watchdog thread of the worker: end the process as soon as its parent is gone (even SIGKILLed), so that
+    no renderer (and, with it, no multiprocessing resource tracker) outlives the run."""
+    while os.getppid() == parent_pid:
+        time.sleep(_PARENT_POLL_S)
+    os._exit(1)
+
+
+def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir, parent_pid) -> None:
+    # Ctrl-C reaches the whole process group: the parent handles it (and ends this worker), no second traceback.
+    # SIGINT was blocked from the fork on (see stream_frames), so one that came while this process started up
+    # is dropped here too.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    threading.Thread(target=_exit_when_orphaned, args=(parent_pid,), name="orphan-watch", daemon=True).start()
+    times_s, p_w, R_wb, v_w, omega_b = in_q.get()
     try:
         from sim_world.render.gl import configure_backend
 
@@ -75,8 +108,10 @@ def stream_frames(
     Same bytes as ``StereoRenderer.render`` in-process. With ``clean_cache_dir`` (and motion blur off) the
     worker takes noise-free images from a ``CleanFrameCache`` there (rendering only the poses it lacks)
     and adds this seed's noise, so runs that differ in seed or estimator settings render once.
-    At most ``queue_size`` frames wait in memory; closing
-    the generator early stops the worker.
+    At most ``queue_size`` frames wait in memory; closing the generator early stops the worker.
+
+    The worker starts at this call (not at the first frame). It ignores Ctrl-C (the parent's to handle), is
+    ended at the parent's exit, and ends itself within ``_PARENT_POLL_S`` if the parent dies.
     """
     times_s = np.asarray(times_s, float)
     n = len(times_s)
@@ -84,27 +119,28 @@ def stream_frames(
     if (v_w_m_s is None) != (omega_b_rad_s is None):
         raise ValueError("give both v_w_m_s and omega_b_rad_s (for motion blur) or neither")
     calib = make_calibration(cam_cfg)
-    ctx = mp.get_context(start_method)
-    out_q = ctx.Queue(maxsize=queue_size)
-    stop = ctx.Event()
     if clean_cache_dir is not None and cam_cfg.blur_exposure_s > 0:
         raise ValueError("clean_cache_dir: the clean-frame cache cannot hold motion-blurred frames; set blur off")
-    args = (
-        world_cfg,
-        cam_cfg,
-        terrain_cfg,
-        seed,
-        times_s,
-        p_w,
-        R_wb,
-        v_w_m_s,
-        omega_b_rad_s,
-        out_q,
-        stop,
-        clean_cache_dir,
-    )
+    ctx = mp.get_context(start_method)
+    in_q, out_q, stop = ctx.Queue(), ctx.Queue(maxsize=queue_size), ctx.Event()
+    in_q.cancel_join_thread()  # never wait at exit to hand the poses to a worker that is gone
+    args = (world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, clean_cache_dir, os.getpid())
     proc = ctx.Process(target=_worker, args=args, name="stereo-render", daemon=True)
-    proc.start()
+    # Small arguments (the poses follow through in_q) make start() quick; SIGINT, blocked meanwhile, is
+    # inherited blocked by the worker, which then ignores it.
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        proc.start()
+        _LIVE[proc] = (in_q, out_q, stop)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+    in_q.put((times_s, p_w, R_wb, v_w_m_s, omega_b_rad_s))
+    return _receive(proc, out_q, stop, times_s, calib)
+
+
+def _receive(proc, out_q, stop, times_s: np.ndarray, calib) -> Iterator[StereoFrame]:
+    """The worker's frames in order; on close or error, stop the worker and wait for it."""
+    n = len(times_s)
     try:
         received = 0
         while received < n:
@@ -130,3 +166,4 @@ def stream_frames(
             except queue_mod.Empty:
                 proc.join(timeout=0.05)
         proc.join()
+        _LIVE.pop(proc, None)
