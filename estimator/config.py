@@ -34,6 +34,9 @@ class ImuNoiseConfig:
     # A jump beyond max_gap_s is taken for a corrupt timestamp and the sample dropped, unless the next sample
     # confirms it (a real dropout, then bridged).
     max_gap_s: float = field(default=1.0, metadata={"range": (1e-3, None)})
+    # What a held sample does not know over a gap (estimator.imu_gap): 1-sigma rate and specific-force errors.
+    gap_gyro_sigma_rad_s: float = field(default=0.2, metadata={"range": _POS})
+    gap_accel_sigma_m_s2: float = field(default=1.0, metadata={"range": _POS})
     gravity_m_s2: float = field(default=9.80665, metadata={"range": (9.7, 9.9)})  # g_n = (0, 0, +g) in NED
 
 

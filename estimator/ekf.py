@@ -22,6 +22,7 @@ from scipy.stats import chi2
 
 from estimator import alignment
 from estimator.config import EkfConfig
+from estimator.imu_gap import gap_counter, gap_noise
 from estimator.state import NavState
 from estimator.state_helper import StateHelper, rejected
 from estimator.updates import frames
@@ -59,6 +60,7 @@ class _Step:
     events: list[_Event]
     x1: NavState | None = None
     P1: np.ndarray | None = None
+    helper: StateHelper | None = None  # an IMU gap's own (estimator.imu_gap); None: the filter's
 
 
 def _finite(*values: Any) -> bool:
@@ -74,6 +76,7 @@ class Ekf:
         rw = b.bias_random_walk_m_sqrt_s if b.bias_state else 0.0
         gps_bias = (g.bias_sigma_m, g.bias_tau_s) if g.bias_state else (0.0, math.inf)
         self.helper = StateHelper(config.imu, config.min_eigenvalue, rw, *gps_bias)
+        self._helper_args = (config.min_eigenvalue, rw, *gps_bias)  # for the helpers of IMU gaps
         self._baro_bias_sigma_m = b.bias_sigma_m if b.bias_state else 0.0
         self._gps_bias_sigma_m = gps_bias[0]
         self.counters: dict[str, int] = {}
@@ -160,15 +163,17 @@ class Ekf:
             self._try_initialise()
             return
         dt = s.t_s - self._x.t_s
-        if dt > self.config.imu.max_dt_s:
-            self.count("imu_gap")  # bridged in sub-steps with this sample held (zero-order hold)
+        gap_helper = None
+        if dt > self.config.imu.max_dt_s:  # bridged in sub-steps with this sample held, covariance grown
+            self.count(gap_counter(self.config.imu, dt))
+            gap_helper = StateHelper(gap_noise(self.config.imu, dt), *self._helper_args)
         self._n_steps += 1
         events: list[_Event] = []
         if self._pending and self._pending[0].t_s <= s.t_s:
             n_due = bisect.bisect_right(self._pending, s.t_s, key=lambda e: e.t_s)
             events, self._pending = self._pending[:n_due], self._pending[n_due:]
         symmetrise = self._n_steps % _SYMMETRISE_EVERY == 0
-        step = _Step(self._x.t_s, s.t_s, gyro, accel, self._x, self._P, symmetrise, events)
+        step = _Step(self._x.t_s, s.t_s, gyro, accel, self._x, self._P, symmetrise, events, helper=gap_helper)
         self._execute(step)
         self._steps.append(step)
         self._x, self._P = step.x1, step.P1
@@ -385,24 +390,33 @@ class Ekf:
         if not step.events and t_stop is None and step.t1 - t <= self._max_dt:  # the common case
             step.x1, step.P1 = self.helper.propagate(x, P, step.gyro, step.accel, step.t1 - t, step.t1)
             return step.x1, step.P1
+        helper = step.helper
         for ev in step.events:
             if t_stop is not None and ev.t_s > t_stop:
                 break
-            x, P = self._span(x, P, step.gyro, step.accel, t, ev.t_s)
+            x, P = self._span(x, P, step.gyro, step.accel, t, ev.t_s, helper)
             t = ev.t_s
             x, P, rec = self._apply(ev, x, P)
             if t_stop is None:
                 ev.record = rec
         end = step.t1 if t_stop is None else t_stop
-        x, P = self._span(x, P, step.gyro, step.accel, t, end)
+        x, P = self._span(x, P, step.gyro, step.accel, t, end, helper)
         if t_stop is None:
             step.x1, step.P1 = x, P
         return x, P
 
     def _span(
-        self, x: NavState, P: np.ndarray, gyro: np.ndarray, accel: np.ndarray, t0: float, t1: float
+        self,
+        x: NavState,
+        P: np.ndarray,
+        gyro: np.ndarray,
+        accel: np.ndarray,
+        t0: float,
+        t1: float,
+        helper: StateHelper | None = None,
     ) -> tuple[NavState, np.ndarray]:
-        """Propagate from t0 to t1 with one held sample, in sub-steps of at most ``imu.max_dt_s``.
+        """Propagate from t0 to t1 with one held sample, in sub-steps of at most ``imu.max_dt_s``, by ``helper``
+        (an IMU gap's; default the filter's).
 
         Spans under 1 ns (a measurement time that differs from an IMU time by rounding) are not integrated.
         """
@@ -410,8 +424,9 @@ class Ekf:
         if dt < 1e-9:
             return (x if dt <= 0.0 else x._replace(t_s=t1)), P
         n = max(1, math.ceil(dt / self.config.imu.max_dt_s - 1e-9))
+        helper = helper or self.helper
         for i in range(1, n + 1):
-            x, P = self.helper.propagate(x, P, gyro, accel, dt / n, t1 if i == n else t0 + i * dt / n)
+            x, P = helper.propagate(x, P, gyro, accel, dt / n, t1 if i == n else t0 + i * dt / n)
         return x, P
 
     def _apply(self, ev: _Event, x: NavState, P: np.ndarray) -> tuple[NavState, np.ndarray, UpdateRecord | None]:

@@ -149,22 +149,47 @@ class Dataset:
     sensor_yaml: dict[str, dict[str, Any]]
 
 
-def _load_csv(path: Path, ncols: int) -> np.ndarray:
+def read_rows(path: Path, ncols: int, values: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """A sensor CSV's rows: integer-exact timestamps [ns] (first column) and every column as float (N, ncols;
+    (N, 0) when not ``values``: a camera index, whose second column is a file name).
+
+    Checks every row before any is used: a missing or non-text file, a row with the wrong number of columns
+    (a file cut mid-line) or a cell that is not a number is a ``DatasetError`` naming file and line. NaN cells
+    are numbers here: the estimator rejects and counts those records.
+    """
     if not path.is_file():
         raise DatasetError(f"{path}: missing")
-    data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float)
-    if data.size == 0:
-        return np.zeros((0, ncols))
-    if data.shape[1] != ncols:
-        raise DatasetError(f"{path}: expected {ncols} columns, found {data.shape[1]}")
-    return data
+    try:
+        numbered = [(i, ln) for i, ln in enumerate(path.read_text().splitlines(), 1) if ln.strip() and ln[0] != "#"]
+    except UnicodeDecodeError:
+        raise DatasetError(f"{path}: not a text (CSV) file") from None
+    for i, ln in numbered:
+        if ln.count(",") != ncols - 1:
+            cut = " (the file ends mid-row: cut short?)" if i == numbered[-1][0] else ""
+            raise DatasetError(f"{path}:{i}: expected {ncols} columns, found {ln.count(',') + 1}{cut}")
+    lines = [ln for _, ln in numbered]
+    try:
+        t_ns = np.array([int(ln.split(",", 1)[0]) for ln in lines], dtype=np.int64)
+        if not values:
+            return t_ns, np.zeros((len(lines), 0))
+        data = np.loadtxt(lines, delimiter=",", ndmin=2, dtype=float) if lines else np.zeros((0, ncols))
+    except ValueError as e:
+        bad = next((i for i, ln in numbered if not _is_int(ln.split(",", 1)[0])), None)
+        where = f"{path}:{bad}: the timestamp is not an integer [ns]" if bad else f"{path}: {e}"
+        raise DatasetError(where) from None
+    return t_ns, data.reshape(-1, ncols)
 
 
-def _t_s(path: Path) -> np.ndarray:
-    """Integer-exact timestamps (first column) in seconds."""
-    with path.open() as f:
-        t_ns = [int(line.split(",", 1)[0]) for line in f if line.strip() and not line.startswith("#")]
-    return np.asarray(t_ns, dtype=np.int64) / 1e9
+def _count(value: float) -> int:
+    return int(value) if np.isfinite(value) else 0
+
+
+def _is_int(text: str) -> bool:
+    try:
+        int(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _yaml(path: Path) -> dict[str, Any]:
@@ -181,29 +206,26 @@ def read_dataset(root: str | Path) -> Dataset:
         raise DatasetError(f"{root}: not a dataset folder (no mav0/)")
     sensors = {d.name: _yaml(d / "sensor.yaml") for d in sorted(m.iterdir()) if d.is_dir()}
 
-    imu_d = _load_csv(m / "imu0" / "data.csv", 7)
-    imu_t = _t_s(m / "imu0" / "data.csv")
-    imu = [ImuSample(float(t), r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t, imu_d, strict=True)]
+    imu_t, imu_d = read_rows(m / "imu0" / "data.csv", 7)
+    imu = [ImuSample(t / 1e9, r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t.tolist(), imu_d, strict=True)]
 
     gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
-    gps_d = _load_csv(m / "gps0" / "data.csv", 11)
-    gps_t = _t_s(m / "gps0" / "data.csv")
-    gps = [
-        GpsFix(float(t), float(t) + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
-        for t, r in zip(gps_t, gps_d, strict=True)
+    gps_t, gps_d = read_rows(m / "gps0" / "data.csv", 11)
+    gps = [  # a non-finite satellite count reads as 0 satellites (the fix is rejected as unhealthy or NaN)
+        GpsFix(t, t + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], _count(r[9]), r[10])
+        for t, r in zip((gps_t / 1e9).tolist(), gps_d, strict=True)
     ]
 
     baro_latency = float(sensors.get("baro0", {}).get("latency_s", 0.0))
-    baro_d = _load_csv(m / "baro0" / "data.csv", 3)
-    baro_t = _t_s(m / "baro0" / "data.csv")
-    baro = [BaroSample(float(t), float(t) + baro_latency, r[1], r[2]) for t, r in zip(baro_t, baro_d, strict=True)]
+    baro_t, baro_d = read_rows(m / "baro0" / "data.csv", 3)
+    baro = [BaroSample(t, t + baro_latency, r[1], r[2]) for t, r in zip((baro_t / 1e9).tolist(), baro_d, strict=True)]
 
     gt_path = m / "state_groundtruth_estimate0" / "data.csv"
-    g = _load_csv(gt_path, 23)
+    gt_t, g = read_rows(gt_path, 23)
     q_xyzw = np.column_stack([g[:, 5:8], g[:, 4]])
     origin = sensors.get("state_groundtruth_estimate0", {}).get("origin", {})
     gt = GroundTruthTrack(
-        t_s=_t_s(gt_path),
+        t_s=gt_t / 1e9,
         p_wb_m=g[:, 1:4],
         R_wb=so3.R_from_quat_xyzw(q_xyzw).reshape(-1, 3, 3),
         v_w_m_s=g[:, 8:11],
@@ -221,20 +243,16 @@ def read_dataset(root: str | Path) -> Dataset:
     if vo_path.is_file():
         vo_latency = float(sensors.get("ideal_vo0", {}).get("latency_s", 0.0))
         iu = np.triu_indices(6)
-        with vo_path.open() as f:
-            for line in f:
-                if line.startswith("#") or not line.strip():
-                    continue
-                parts = line.strip().split(",")
-                t0, t1 = int(parts[0]) / 1e9, int(parts[1]) / 1e9
-                v = np.array(parts[2:], dtype=float)
-                cov = np.zeros((6, 6))
-                cov[iu] = v[7:]
-                cov = cov + np.triu(cov, 1).T
-                ideal_vo.append(
-                    RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + vo_latency, mode="ideal")
-                )
+        vo_t, vo_d = read_rows(vo_path, 2 + 3 + 4 + 21)
+        for t_from_ns, row in zip(vo_t.tolist(), vo_d, strict=True):
+            t0, t1, v = t_from_ns / 1e9, int(row[1]) / 1e9, row[2:]  # t_to [ns] < 2**53: exact as a float
+            cov = np.zeros((6, 6))
+            cov[iu] = v[7:]
+            cov = cov + np.triu(cov, 1).T
+            ideal_vo.append(
+                RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + vo_latency, mode="ideal")
+            )
 
     cam_csv = m / "cam0" / "data.csv"
-    cam_t = _t_s(cam_csv) if cam_csv.is_file() else np.zeros(0)
+    cam_t = read_rows(cam_csv, 2, values=False)[0] / 1e9 if cam_csv.is_file() else np.zeros(0)
     return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors)

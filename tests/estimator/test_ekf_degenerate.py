@@ -131,7 +131,7 @@ def test_real_imu_dropout_is_bridged() -> None:
     flight = generate(SC)
     records = [r for r in flight.records if not (isinstance(r, ImuSample) and 6.0 < r.t_s <= 7.5)]
     result = run_estimator(records, matching_config(SC))
-    assert result.counters["imu_time_jump"] == 1 and result.counters["imu_gap"] == 1
+    assert result.counters["imu_time_jump"] == 1 and result.counters["imu_gap_long"] == 1  # 1.5 s > imu.max_gap_s
     assert result.track.t_s[-1] == flight.t_s[-1]
     err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
     assert np.abs(err[-200:]).max() < 1.5
