@@ -27,7 +27,7 @@ from measurements.paths import check_name, inside
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
 from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
-from sim_world.dataset import Dataset, read_dataset
+from sim_world.dataset import Dataset, DatasetError, read_dataset
 from sim_world.export import DEFAULT_CACHE, ensure_dataset, frame_stream_from_truth
 
 RRD_FRAME_EVERY = 10  # with --rerun, every 10th stereo frame (1 Hz) goes into run.rrd with its tracked features
@@ -87,7 +87,7 @@ def evaluation_origin(
     to the true take-off position; the first fix's error is reported beside them (NED, metres).
     """
     gt = ds.ground_truth
-    fix = min(ds.gps, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
+    fix = min(_finite_fixes(ds), key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
     i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
     p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(est_cfg.gps.t_bg_m)
     lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)
@@ -125,9 +125,9 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     t = time.perf_counter()
     nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
     if nav_origin is None:  # no EKF variant ran (vo_only alone): the EKF's origin would be the first fix
-        if not ds.gps:
-            raise RuntimeError(f"{root}: the dataset has no GPS fix to put the nav origin at")
-        nav_origin = (ds.gps[0].lat_deg, ds.gps[0].lon_deg, ds.gps[0].height_m)
+        if not (fixes := _finite_fixes(ds)):
+            raise DatasetError(f"{root}: the dataset has no GPS fix to put the nav origin at")
+        nav_origin = (fixes[0].lat_deg, fixes[0].lon_deg, fixes[0].height_m)
     eval_origin, origin_error_m = evaluation_origin(ds, nav_origin, est_cfg)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
     duration = float(ds.ground_truth.t_s[-1])
@@ -157,6 +157,11 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     }
     doc = _finish(out_dir, doc, time.perf_counter() - wall0, stage, results, extra)
     return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
+
+
+def _finite_fixes(ds: Dataset) -> list:
+    """The GPS fixes with a finite position (a NaN row is the estimator's to reject; it places no origin)."""
+    return [f for f in ds.gps if np.isfinite([f.lat_deg, f.lon_deg, f.height_m]).all()]
 
 
 def _run_variants(

@@ -160,9 +160,15 @@ def read_rows(path: Path, ncols: int, values: bool = True) -> tuple[np.ndarray, 
     if not path.is_file():
         raise DatasetError(f"{path}: missing")
     try:
-        numbered = [(i, ln) for i, ln in enumerate(path.read_text().splitlines(), 1) if ln.strip() and ln[0] != "#"]
+        text = path.read_text()
     except UnicodeDecodeError:
         raise DatasetError(f"{path}: not a text (CSV) file") from None
+    numbered = [(i, ln) for i, ln in enumerate(text.splitlines(), 1) if ln.strip() and ln[0] != "#"]
+    if text and not text.endswith("\n"):  # every writer ends its rows with a newline; a cut may end mid-number
+        raise DatasetError(
+            f"{path}:{text.count(chr(10)) + 1}: the last row has no line end: the file is cut short?"
+            " (end it with a newline if the row is complete)"
+        )
     for i, ln in numbered:
         if ln.count(",") != ncols - 1:
             cut = " (the file ends mid-row: cut short?)" if i == numbered[-1][0] else ""
@@ -173,20 +179,29 @@ def read_rows(path: Path, ncols: int, values: bool = True) -> tuple[np.ndarray, 
         if not values:
             return t_ns, np.zeros((len(lines), 0))
         data = np.loadtxt(lines, delimiter=",", ndmin=2, dtype=float) if lines else np.zeros((0, ncols))
-    except ValueError as e:
-        bad = next((i for i, ln in numbered if not _is_int(ln.split(",", 1)[0])), None)
-        where = f"{path}:{bad}: the timestamp is not an integer [ns]" if bad else f"{path}: {e}"
-        raise DatasetError(where) from None
+    except ValueError:
+        raise DatasetError(_first_bad_cell(path, numbered)) from None
     return t_ns, data.reshape(-1, ncols)
+
+
+def _first_bad_cell(path: Path, numbered: list[tuple[int, str]]) -> str:
+    """Where a CSV holds a cell that is not a number (the slow search, on error only)."""
+    for i, ln in numbered:
+        cells = ln.split(",")
+        if not _is_number(cells[0], int):
+            return f"{path}:{i}: the timestamp {cells[0][:30]!r} is not an integer [ns]"
+        if (bad := next((c for c in cells[1:] if not _is_number(c, float)), None)) is not None:
+            return f"{path}:{i}: {bad[:30]!r} is not a number"
+    return f"{path}: unreadable rows"
 
 
 def _count(value: float) -> int:
     return int(value) if np.isfinite(value) else 0
 
 
-def _is_int(text: str) -> bool:
+def _is_number(text: str, kind: type) -> bool:
     try:
-        int(text)
+        kind(text)
     except ValueError:
         return False
     return True
