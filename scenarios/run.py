@@ -86,6 +86,7 @@ def _main(argv: list[str] | None) -> int:
         return EXIT_USAGE
 
     from scenarios.runner import RunOptions, run_scenario
+    from sim_world.dataset import DatasetError
     from sim_world.render.gl import GLUnavailableError
 
     try:
@@ -99,7 +100,7 @@ def _main(argv: list[str] | None) -> int:
                 use_cache=not args.no_cache,
             ),
         )
-    except GLUnavailableError as e:  # the renderer's own message names the packages to install
+    except (GLUnavailableError, DatasetError) as e:  # the GL message names the packages to install
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE
     print(result.summary)

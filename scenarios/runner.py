@@ -241,6 +241,9 @@ def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:
                 f"  {name:<14} {wname:<12} RMSE x {r['x']:8.3f}  y {r['y']:8.3f}  z {r['z']:7.3f} m   "
                 f"NEES {w['nees_pos_mean'] if w['nees_pos_mean'] is not None else float('nan'):7.2f}"
             )
+    for name, v in doc["variants"].items():
+        if n_long := (v.get("counters") or {}).get("imu_gap_long"):
+            lines.append(f"  WARNING {name}: {n_long} IMU gap(s) over imu.max_gap_s bridged blind (imu_gap_long)")
     for g in doc["gates"]:
         lines.append("  " + format_gate(g))
     lines.append("PASSED" if doc["passed"] else "FAILED: a gate did not pass")

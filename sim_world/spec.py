@@ -136,10 +136,10 @@ def _load_suite(data: dict[str, Any]) -> SensorSuiteConfig:
 
 
 def find_scenario(name_or_file: str) -> Path:
-    """A scenario file: a path (it has a folder part or a ``.yaml``/``.yml`` suffix) is taken as given; anything
-    else is a name, looked up among ``known_scenarios()`` (never resolved as a path under ``scenarios/``)."""
+    """A scenario file: a path (it has a ``/`` or a ``.yaml``/``.yml`` suffix) is taken as given; anything else
+    is a name, looked up among ``known_scenarios()`` (never resolved as a path under ``scenarios/``)."""
     p = Path(name_or_file)
-    if len(p.parts) > 1 or p.suffix in (".yaml", ".yml"):
+    if "/" in name_or_file or p.suffix in (".yaml", ".yml"):
         try:
             if p.is_file():
                 return p

@@ -55,6 +55,28 @@ def test_seed_override() -> None:
         (lambda d: d.update(vo={"no_such": 1}), r"vo\.no_such: unknown key"),
         (lambda d: d.update(seed=-1), r"seed: expected a non-negative integer"),
         (lambda d: d.pop("mission"), r"mission: required key is missing"),
+        # issue 10: names that become paths, and every check that used to fail after the whole run
+        (lambda d: d.update(name="../../escaped"), r"name: '../../escaped' is not a safe name"),
+        (lambda d: d.update(name=".hidden"), r"name: '.hidden' is not a safe name"),
+        (lambda d: d.update(name="a" * 5000), r"name: 5000 characters, at most 64 allowed"),
+        (lambda d: d.update(mission="ci_outage"), r"mission: expected a mapping such as \{preset: NAME\}, got str"),
+        (lambda d: d.update(world={"render": {"cache_dir": "/etc"}}), r"world\.render\.cache_dir: '/etc' must be"),
+        (lambda d: d.update(world={"render": {"cache_dir": ".cache/../x"}}), r"world\.render\.cache_dir"),
+        (
+            lambda d: d["timeline"][0].update(t0_s=800.0, t1_s=None),
+            r"timeline\[0\]\.t0_s: 800.0 s is after the end",
+        ),
+        (
+            lambda d: d["timeline"].extend(
+                [
+                    {"type": "gps_outage", "t0_s": 100.0, "t1_s": 200.0},
+                    {"type": "gps_outage", "t0_s": 150.0, "t1_s": 300.0},
+                ]
+            ),
+            r"timeline\[2\]: this gps_outage overlaps timeline\[1\]",
+        ),
+        (lambda d: d["gates"][0].update(metric="rmse_m.w"), r"gates\[0\]\.metric: 'rmse_m\.w' is not a number"),
+        (lambda d: d["gates"][0].update(ratio_to=d["gates"][0]["variant"]), r"gates\[0\]\.ratio_to: .*own variant"),
     ],
 )
 def test_malformed_scenario_names_the_bad_key(edit, message: str) -> None:
@@ -69,6 +91,41 @@ def test_unknown_scenario_lists_the_known_ones(tmp_path) -> None:
         find_scenario("nope")
     with pytest.raises(ConfigError, match="no such scenario file"):
         find_scenario(str(tmp_path / "missing.yaml"))
+
+
+def test_a_name_is_looked_up_a_path_is_taken_as_given(tmp_path, monkeypatch) -> None:
+    assert find_scenario("ci_outage") == SCENARIO_DIR / "ci_outage.yaml"
+    with pytest.raises(ConfigError, match="no such scenario file"):
+        find_scenario("../scenarios/ci_outage")  # once resolved under scenarios/
+    with pytest.raises(ConfigError, match="cannot read: File name too long"):
+        find_scenario("a" * 5000 + ".yaml")
+    with pytest.raises(ConfigError, match=r"unknown scenario 'a{77}\.\.\.'; known"):
+        find_scenario("a" * 5000)
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "mine").write_text("name: mine\nmission: {preset: ci_low_altitude}\n")
+    with pytest.raises(ConfigError, match=r"unknown scenario 'mine' \(for the file, give ./mine\)"):
+        find_scenario("mine")
+    assert find_scenario("./mine").resolve() == (tmp_path / "mine").resolve()
+
+
+def test_binary_and_unreadable_files_are_one_line_errors(tmp_path) -> None:
+    path = tmp_path / "bin.yaml"
+    path.write_bytes(b"\x7fELF\x02\x01\x01\x00" + bytes(range(256)))
+    with pytest.raises(ConfigError, match=r"bin\.yaml: not a text \(UTF-8\) file: byte \d+ is 0x"):
+        load_scenario(str(path))
+    path.write_text("name: [unclosed\n")
+    with pytest.raises(ConfigError, match="not valid YAML") as e:
+        load_scenario(str(path))
+    assert "\n" not in str(e.value)
+
+
+def test_the_planned_duration_is_the_flown_one() -> None:
+    """The load-time check's duration (the planner's, 50 Hz) is within the 1 s margin of the flown flight's."""
+    from sim_world.trajectory import _Planner, planned_duration_s
+
+    mission = load_scenario("ci_outage").sim.mission
+    flown = (len(_Planner(mission, 1.0 / 500.0).run()[4]) - 1) / 500.0  # the controller-rate plan
+    assert abs(planned_duration_s(mission) - flown) < 0.1
 
 
 def test_user_scenario_file(tmp_path) -> None:
