@@ -74,3 +74,36 @@ def test_load_gates_from_yaml_dicts() -> None:
         load_gates([{"variant": "ekf", "window": "full", "metric": "x", "thresh": 1}])
     with pytest.raises(ConfigError, match="expected a list"):
         load_gates({"variant": "ekf"})
+
+
+def _numbers(node, prefix: str = "") -> set[str]:
+    if isinstance(node, dict):
+        return set().union(*(_numbers(v, f"{prefix}{k}.") for k, v in node.items())) if node else set()
+    return {prefix[:-1]} if node is None or (isinstance(node, int | float) and not isinstance(node, bool)) else set()
+
+
+def test_window_numbers_are_the_numbers_of_a_scored_window(scored) -> None:
+    """The list gates are checked against at load (WINDOW_NUMBERS) is what window_metrics gives."""
+    from evaluation.gates import is_window_number
+    from evaluation.metrics import UPDATE_NUMBERS, WINDOW_NUMBERS
+
+    window = scored.doc["variants"]["ekf"]["windows"]["full"]
+    numbers = _numbers({k: v for k, v in window.items() if k != "updates"})
+    assert numbers == set(WINDOW_NUMBERS)
+    for sensor, stats in window["updates"].items():
+        assert {k for k, v in stats.items() if not isinstance(v, dict)} == set(UPDATE_NUMBERS)
+        assert all(is_window_number(f"updates.{sensor}.{k}") for k in UPDATE_NUMBERS)
+    assert is_window_number("updates.gps.rejected.chi2") and not is_window_number("updates.gps")
+
+
+@pytest.mark.parametrize(
+    ("gate", "message"),
+    [
+        ({"metric": "rmse_m.w"}, r"gates\[0\]\.metric: 'rmse_m\.w' is not a number of a window"),
+        ({"metric": "rpe_segments"}, r"is not a number of a window"),
+        ({"ratio_to": "ekf"}, r"gates\[0\]\.ratio_to: 'ekf' is the gate's own variant"),
+    ],
+)
+def test_gates_on_what_cannot_be_read_are_refused_at_load(gate: dict, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        load_gates([{"variant": "ekf", "window": "full", "metric": "rmse_m.x", "threshold": 1.0, **gate}])

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from scenarios.run import EXIT_GATE_FAILED, EXIT_OK, EXIT_USAGE, main
+from scenarios.run import EXIT_GATE_FAILED, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, main
 
 CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
 
@@ -76,3 +76,36 @@ def test_no_gl_is_a_clear_error_not_a_traceback(tmp_path, monkeypatch, capsys) -
     assert main([str(path), "--out", str(tmp_path / "run"), "--no-progress"]) == EXIT_USAGE
     err = capsys.readouterr().err
     assert "libegl1" in err and "Traceback" not in err
+
+
+def test_bad_inputs_are_one_line_and_exit_2_before_any_simulation(tmp_path, capsys) -> None:
+    binary, mission, existing = tmp_path / "bin.yaml", tmp_path / "m.yaml", tmp_path / "file"
+    binary.write_bytes(bytes(range(256)))
+    mission.write_text('name: m\nmission: "ci_outage"\n')
+    existing.write_text("")
+    cases = [
+        ([str(binary)], "not a text (UTF-8) file"),
+        ([str(mission)], "mission: expected a mapping"),
+        (["a" * 5000], "unknown scenario 'aaaa"),
+        (["../scenarios/ci_outage"], "no such scenario file"),
+        (["ci_outage", "--out", str(existing)], "is an existing file"),
+    ]
+    for argv, message in cases:
+        assert main(argv) == EXIT_USAGE, argv
+        err = capsys.readouterr().err
+        assert message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_an_internal_error_is_exit_3_with_one_line_naming_the_log(tmp_path, monkeypatch, capsys) -> None:
+    import scenarios.runner
+
+    def broken(scenario, options):
+        raise ZeroDivisionError("a bug deep inside\nsecond line")
+
+    monkeypatch.setattr(scenarios.runner, "run_scenario", broken)
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    assert main(["ci_outage", "--no-progress"]) == EXIT_INTERNAL
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "internal error: ZeroDivisionError: a bug deep inside (traceback in" in err
+    log = next(tmp_path.glob("mavfusion-*.log"))
+    assert "Traceback" in log.read_text() and str(log) in err

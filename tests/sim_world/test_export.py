@@ -48,3 +48,27 @@ def test_cache_hit_and_miss(tmp_path) -> None:
     assert again == root and sim2 is None
     other, sim3 = ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_low_altitude")), seed=9), tmp_path)
     assert other != root and sim3 is not None
+
+
+def test_bad_inputs_are_one_line_exit_2_and_a_bug_exit_3(tmp_path, monkeypatch, capsys) -> None:
+    import sim_world.export
+
+    binary, existing = tmp_path / "bin.yaml", tmp_path / "file"
+    binary.write_bytes(bytes(range(256)))
+    existing.write_text("")
+    for argv, message in (
+        ([str(binary), "--out", str(tmp_path / "o")], "not a text (UTF-8) file"),
+        (["ci_low_altitude", "--out", str(existing)], "is an existing file"),
+        (["a" * 5000, "--out", str(tmp_path / "o")], "unknown scenario"),
+    ):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert message in err and len(err.strip().splitlines()) == 1, err
+
+    def broken(spec, progress=False):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(sim_world.export, "simulate", broken)
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    assert main(["ci_low_altitude", "--out", str(tmp_path / "o"), "--no-progress"]) == 3
+    assert "internal error: RuntimeError: boom (traceback in" in capsys.readouterr().err
