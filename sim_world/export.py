@@ -145,8 +145,14 @@ def _main(argv: list[str] | None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE
     sim = simulate(spec, progress=not args.no_progress)
+    created = not args.out.exists()
     args.out.mkdir(parents=True, exist_ok=True)
-    write_dataset(sim, args.out, images=args.images, progress=not args.no_progress)
+    try:
+        write_dataset(sim, args.out, images=args.images, progress=not args.no_progress)
+    except BaseException:  # Ctrl-C or an error: no half dataset folder (one that was there is left alone)
+        if created:
+            shutil.rmtree(args.out, ignore_errors=True)
+        raise
     n = sim.sensors
     print(
         f"wrote {args.out}: {len(n.imu.t_s)} IMU, {len(n.gps)} GPS, {len(n.baro)} baro, {len(sim.camera_times_s)}"

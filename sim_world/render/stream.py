@@ -140,9 +140,8 @@ def stream_frames(
 
 def _receive(proc, out_q, stop, times_s: np.ndarray, calib) -> Iterator[StereoFrame]:
     """The worker's frames in order; on close or error, stop the worker and wait for it."""
-    n = len(times_s)
+    n, received = len(times_s), 0
     try:
-        received = 0
         while received < n:
             try:
                 msg = out_q.get(timeout=_POLL_S)
@@ -160,6 +159,8 @@ def _receive(proc, out_q, stop, times_s: np.ndarray, calib) -> Iterator[StereoFr
                 yield StereoFrame(t_s=float(times_s[i]), left=left, right=right, calib=calib)
     finally:
         stop.set()
+        if received < n:  # closed early or failed: do not wait for a frame being drawn (Ctrl-C within a second)
+            proc.terminate()
         while proc.is_alive():
             try:
                 out_q.get(timeout=0.05)
