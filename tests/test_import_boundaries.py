@@ -60,6 +60,10 @@ def test_measurements_imports_only_numpy() -> None:
         "contextlib",
         "collections",
         "pathlib",
+        "re",  # measurements/paths.py: the safe-name pattern
+        "sys",  # measurements/cli.py: stderr, and the one line instead of a traceback
+        "time",
+        "traceback",
     }
     for path in _modules("measurements"):
         extra = _imports(path) - allowed
