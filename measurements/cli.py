@@ -7,6 +7,7 @@ input file, 3 an internal error (a bug: the message says where its traceback was
 
 from __future__ import annotations
 
+import atexit
 import os
 import sys
 import tempfile
@@ -14,6 +15,7 @@ import time
 import traceback
 from collections.abc import Callable
 from pathlib import Path
+from typing import NoReturn
 
 EXIT_OK, EXIT_GATE_FAILED, EXIT_USAGE, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
@@ -34,6 +36,18 @@ def guarded(main: Callable[[], int], prog: str) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERNAL
+
+
+def exit_with(code: int) -> NoReturn:
+    """End the process with ``code`` (a CLI's ``__main__``). After Ctrl-C the exit handlers run (they end worker
+    processes and release their semaphores) but the interpreter's teardown, about a second with the simulator
+    and renderer loaded, is skipped: the process is gone within a fraction of a second of the key."""
+    if code != EXIT_INTERRUPTED:
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def _save_traceback(prog: str) -> Path:

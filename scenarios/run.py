@@ -11,7 +11,15 @@ import argparse
 import sys
 from pathlib import Path
 
-from measurements.cli import EXIT_GATE_FAILED, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, guarded
+from measurements.cli import (
+    EXIT_GATE_FAILED,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_USAGE,
+    exit_with,
+    guarded,
+)
 from measurements.config import ConfigError
 
 # The heavy modules (simulator, renderer, estimator) are imported inside guarded(), so that a Ctrl-C while they
@@ -108,4 +116,4 @@ def _main(argv: list[str] | None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_with(main())

@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 
 from measurements import GroundTruthTrack, StereoFrame
-from measurements.cli import EXIT_OK, EXIT_USAGE, guarded
+from measurements.cli import EXIT_OK, EXIT_USAGE, exit_with, guarded
 from measurements.config import ConfigError, to_dict
 from measurements.io import atomic_write_text
 from measurements.paths import folder_mode, inside
@@ -164,4 +164,4 @@ def _main(argv: list[str] | None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_with(main())
