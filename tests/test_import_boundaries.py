@@ -62,6 +62,7 @@ def test_measurements_imports_only_numpy() -> None:
         "pathlib",
         "re",  # measurements/paths.py: the safe-name pattern
         "sys",  # measurements/cli.py: stderr, and the one line instead of a traceback
+        "atexit",
         "time",
         "traceback",
     }
