@@ -109,3 +109,16 @@ def test_an_internal_error_is_exit_3_with_one_line_naming_the_log(tmp_path, monk
     assert len(err.splitlines()) == 1 and "internal error: ZeroDivisionError: a bug deep inside (traceback in" in err
     log = next(tmp_path.glob("mavfusion-*.log"))
     assert "Traceback" in log.read_text() and str(log) in err
+
+
+def test_the_summary_reports_long_imu_gaps(tmp_path) -> None:
+    from scenarios.runner import _summary
+
+    window = {"rmse_m": {"x": 1.0, "y": 1.0, "z": 1.0}, "nees_pos_mean": 3.0}
+    doc = {
+        "scenario": "s", "seed": 1, "wall_s": 1.0, "passed": True, "gates": [],
+        "variants": {"ekf_no_vo": {"windows": {"full": window}, "counters": {"imu_gap_long": 2, "imu_nan": 300}}},
+    }  # fmt: skip
+    assert "WARNING ekf_no_vo: 2 IMU gap(s) over imu.max_gap_s bridged blind (imu_gap_long)" in _summary(
+        tmp_path, doc, {}
+    )
