@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pymap3d
 
+from euroc.dataset import Dataset, read_dataset
 from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
@@ -25,7 +26,6 @@ from measurements import so3
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
 from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
-from sim_world.dataset import Dataset, read_dataset
 from sim_world.export import DEFAULT_CACHE, ensure_dataset, frame_stream_from_truth
 
 RRD_FRAME_EVERY = 10  # with --rerun, every 10th stereo frame (1 Hz) goes into run.rrd with its tracked features

@@ -19,9 +19,9 @@ from estimator.pipeline import EstimatorResult, run_estimator
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
 from estimator.vo.vo_only import gyro_prior, run_vo_only
+from euroc.dataset import Dataset
 from measurements import EstimateTrack, ImuSample, RelativePose, StereoFrame
 from scenarios.streams import merge_streams, sort_by_arrival
-from sim_world.dataset import Dataset
 
 FRAME_VARIANTS = ("ekf", "ekf_stereo_vo", "vo_only")
 

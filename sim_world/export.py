@@ -1,6 +1,6 @@
 """``python -m sim_world.export NAME_OR_FILE --out DIR [--images] [--seed N]``: a scenario's dataset folder.
 
-The EuRoC-layout folder of DESIGN.md §3 (``sim_world.dataset``). Datasets are cached by a hash of
+The EuRoC-layout folder of DESIGN.md §3 (``euroc.dataset``). Datasets are cached by a hash of
 everything that made them (resolved scenario, seed, simulator source): :func:`ensure_dataset` returns the
 cached folder when its stamp matches, else simulates and writes it (into a temporary folder, renamed).
 """
@@ -18,10 +18,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from euroc import dataset
 from measurements import GroundTruthTrack, StereoFrame
 from measurements.config import ConfigError, to_dict
 from measurements.io import atomic_write_text
-from sim_world import dataset
 from sim_world.render.calibration import calibration_yaml
 from sim_world.render.poses import poses_at
 from sim_world.simulate import Simulation, simulate

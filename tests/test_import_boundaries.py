@@ -12,6 +12,8 @@ ROOT = Path(__file__).resolve().parents[1]
 # package -> top-level modules it must never import
 FORBIDDEN = {
     "measurements": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun", "cv2", "scipy"},
+    # the dataset boundary (DESIGN.md §3's folder): read by estimator and evaluation, written by sim_world
+    "euroc": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun"},
     "estimator": {"sim_world", "mujoco", "rerun", "evaluation", "scenarios"},
     "evaluation": {"sim_world", "estimator", "scenarios", "mujoco"},
     "sim_world": {"estimator", "evaluation", "scenarios", "rerun"},
@@ -67,7 +69,7 @@ def test_measurements_imports_only_numpy() -> None:
 
 
 def test_rerun_only_in_visualization() -> None:
-    for package in ("measurements", "sim_world", "estimator", "scenarios", "evaluation"):
+    for package in ("measurements", "euroc", "sim_world", "estimator", "scenarios", "evaluation"):
         for path in _modules(package):
             rel = path.relative_to(ROOT).as_posix()
             if rel not in RERUN_ALLOWED:

@@ -16,10 +16,10 @@ import cv2
 import numpy as np
 
 from estimator.vo.config import VoConfig
-from estimator.vo.euroc_frames import iter_frames
 from estimator.vo.odometry import STAGES, LongRangeStereoVO
 from estimator.vo.synthetic import make_sequence
 from estimator.vo.vo_only import run_vo_only
+from euroc.frames import iter_frames
 from measurements import StereoFrame
 
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from euroc import dataset
 from measurements import BaroSample, GpsFix, GroundTruthTrack, ImuSample, RelativePose, so3
-from sim_world import dataset
 
 
 def _records(n: int = 50):
@@ -93,5 +93,21 @@ def test_malformed_dataset_is_a_clear_error(tmp_path) -> None:
         dataset.read_dataset(tmp_path)
     imu, *_ = _records()
     dataset.write_imu(tmp_path, imu, {})
+    (tmp_path / "mav0" / "gps0").mkdir()
     with pytest.raises(dataset.DatasetError, match=r"gps0/data.csv: missing"):
         dataset.read_dataset(tmp_path)
+
+
+def test_real_euroc_layout_without_gps_baro_and_with_17_truth_columns(tmp_path) -> None:
+    """A real EuRoC MAV sequence has no gps0/baro0 and 17 ground-truth columns."""
+    imu, _, _, gt, _ = _records()
+    dataset.write_imu(tmp_path, imu, {})
+    assert dataset.read_dataset(tmp_path).gps == [] and dataset.read_dataset(tmp_path).ground_truth is None
+    dataset.write_ground_truth(tmp_path, gt, {})
+    path = tmp_path / "mav0" / "state_groundtruth_estimate0" / "data.csv"
+    rows = path.read_text().splitlines()
+    path.write_text("\n".join(",".join(r.split(",")[:17]) for r in rows) + "\n")
+    ds = dataset.read_dataset(tmp_path)
+    assert ds.gps == [] and ds.baro == [] and len(ds.imu) == len(imu)
+    np.testing.assert_allclose(ds.ground_truth.p_wb_m, gt.p_wb_m, atol=1e-8)
+    assert np.isnan(ds.ground_truth.omega_b_rad_s).all()

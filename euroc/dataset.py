@@ -1,9 +1,12 @@
-"""EuRoC/ASL-layout dataset folder (DESIGN.md §3): write simulated records, read them back as records.
+"""EuRoC/ASL-layout dataset folder (DESIGN.md §3): write measurement records, read them back as records.
 
 Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
 ``data.csv`` and a ``sensor.yaml``), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
 only when images are written). Timestamps are integer nanoseconds on the one scenario clock.
 Every file is written to a temporary name and renamed (``measurements.io``).
+
+The reader also takes a real EuRoC MAV sequence as published: no ``gps0``/``baro0`` (empty streams), the
+17-column ground truth (angular rate and specific force then NaN) or none at all.
 """
 
 from __future__ import annotations
@@ -143,7 +146,7 @@ class Dataset:
     imu: list[ImuSample]
     gps: list[GpsFix]
     baro: list[BaroSample]
-    ground_truth: GroundTruthTrack
+    ground_truth: GroundTruthTrack | None  # None: the folder has no state_groundtruth_estimate0
     ideal_vo: list[RelativePose]
     camera_times_s: np.ndarray
     sensor_yaml: dict[str, dict[str, Any]]
@@ -185,36 +188,24 @@ def read_dataset(root: str | Path) -> Dataset:
     imu_t = _t_s(m / "imu0" / "data.csv")
     imu = [ImuSample(float(t), r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t, imu_d, strict=True)]
 
-    gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
-    gps_d = _load_csv(m / "gps0" / "data.csv", 11)
-    gps_t = _t_s(m / "gps0" / "data.csv")
-    gps = [
-        GpsFix(float(t), float(t) + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
-        for t, r in zip(gps_t, gps_d, strict=True)
-    ]
+    gps: list[GpsFix] = []
+    if (m / "gps0").is_dir():  # absent from a real EuRoC sequence
+        gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
+        gps_d = _load_csv(m / "gps0" / "data.csv", 11)
+        gps_t = _t_s(m / "gps0" / "data.csv")
+        gps = [
+            GpsFix(float(t), float(t) + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
+            for t, r in zip(gps_t, gps_d, strict=True)
+        ]
 
-    baro_latency = float(sensors.get("baro0", {}).get("latency_s", 0.0))
-    baro_d = _load_csv(m / "baro0" / "data.csv", 3)
-    baro_t = _t_s(m / "baro0" / "data.csv")
-    baro = [BaroSample(float(t), float(t) + baro_latency, r[1], r[2]) for t, r in zip(baro_t, baro_d, strict=True)]
+    baro: list[BaroSample] = []
+    if (m / "baro0").is_dir():
+        baro_latency = float(sensors.get("baro0", {}).get("latency_s", 0.0))
+        baro_d = _load_csv(m / "baro0" / "data.csv", 3)
+        baro_t = _t_s(m / "baro0" / "data.csv")
+        baro = [BaroSample(float(t), float(t) + baro_latency, r[1], r[2]) for t, r in zip(baro_t, baro_d, strict=True)]
 
-    gt_path = m / "state_groundtruth_estimate0" / "data.csv"
-    g = _load_csv(gt_path, 23)
-    q_xyzw = np.column_stack([g[:, 5:8], g[:, 4]])
-    origin = sensors.get("state_groundtruth_estimate0", {}).get("origin", {})
-    gt = GroundTruthTrack(
-        t_s=_t_s(gt_path),
-        p_wb_m=g[:, 1:4],
-        R_wb=so3.R_from_quat_xyzw(q_xyzw).reshape(-1, 3, 3),
-        v_w_m_s=g[:, 8:11],
-        omega_b_rad_s=g[:, 17:20],
-        f_b_m_s2=g[:, 20:23],
-        b_g_rad_s=g[:, 11:14],
-        b_a_m_s2=g[:, 14:17],
-        origin_lat_deg=float(origin.get("lat_deg", 0.0)),
-        origin_lon_deg=float(origin.get("lon_deg", 0.0)),
-        origin_height_m=float(origin.get("height_m", 0.0)),
-    )
+    gt = _read_ground_truth(m, sensors)
 
     ideal_vo: list[RelativePose] = []
     vo_path = m / "ideal_vo0" / "data.csv"
@@ -238,3 +229,36 @@ def read_dataset(root: str | Path) -> Dataset:
     cam_csv = m / "cam0" / "data.csv"
     cam_t = _t_s(cam_csv) if cam_csv.is_file() else np.zeros(0)
     return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors)
+
+
+def _read_ground_truth(m: Path, sensors: dict[str, dict[str, Any]]) -> GroundTruthTrack | None:
+    """Our 23 columns, or EuRoC's 17 (angular rate and specific force unknown: NaN); None without the folder."""
+    gt_path = m / "state_groundtruth_estimate0" / "data.csv"
+    if not gt_path.is_file():
+        return None
+    ncols = 17 if _n_columns(gt_path) == 17 else 23
+    g = _load_csv(gt_path, ncols)
+    if ncols == 17:
+        g = np.column_stack([g, np.full((len(g), 6), np.nan)])
+    q_xyzw = np.column_stack([g[:, 5:8], g[:, 4]])
+    origin = sensors.get("state_groundtruth_estimate0", {}).get("origin", {})
+    return GroundTruthTrack(
+        t_s=_t_s(gt_path),
+        p_wb_m=g[:, 1:4],
+        R_wb=so3.R_from_quat_xyzw(q_xyzw).reshape(-1, 3, 3),
+        v_w_m_s=g[:, 8:11],
+        omega_b_rad_s=g[:, 17:20],
+        f_b_m_s2=g[:, 20:23],
+        b_g_rad_s=g[:, 11:14],
+        b_a_m_s2=g[:, 14:17],
+        origin_lat_deg=float(origin.get("lat_deg", 0.0)),
+        origin_lon_deg=float(origin.get("lon_deg", 0.0)),
+        origin_height_m=float(origin.get("height_m", 0.0)),
+    )
+
+
+def _n_columns(path: Path) -> int:
+    """Columns of the first data row (0 for a file without rows)."""
+    with path.open() as f:
+        row = next((line for line in f if line.strip() and not line.startswith("#")), "")
+    return len(row.split(",")) if row else 0

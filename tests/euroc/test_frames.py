@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 from estimator.vo import bench
-from estimator.vo.euroc_frames import iter_frames, read_calibration
 from estimator.vo.synthetic import SyntheticSequence
+from euroc.frames import iter_frames, read_calibration
 
 
 def _write(root: Path, seq: SyntheticSequence, n: int, with_baseline: bool = True) -> None:
