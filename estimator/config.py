@@ -23,6 +23,22 @@ Row4 = tuple[float, float, float, float]
 
 
 @dataclass(frozen=True)
+class ImuInflationConfig:
+    """In-flight inflation of a dataset's Kalibr IMU noise (``imu0/sensor.yaml``), one factor per Kalibr key.
+
+    Kalibr measures the IMU at rest; in flight the motors' vibration adds broadband noise (far more on the
+    accelerometer than on the gyro) and the biases wander faster, so the filter's densities are the
+    dataset's times these factors (OpenVINS users inflate their Kalibr values the same way).
+    ``estimator.configure`` applies them; a density stated in the config's ``imu`` block wins over both.
+    """
+
+    gyroscope_noise_density: float = field(default=1.0, metadata={"range": (1.0, None)})
+    gyroscope_random_walk: float = field(default=1.0, metadata={"range": (1.0, None)})
+    accelerometer_noise_density: float = field(default=1.0, metadata={"range": (1.0, None)})
+    accelerometer_random_walk: float = field(default=1.0, metadata={"range": (1.0, None)})
+
+
+@dataclass(frozen=True)
 class ImuNoiseConfig:
     """IMU noise densities (Kalibr names) and the largest sample interval integrated in one step."""
 
@@ -35,6 +51,7 @@ class ImuNoiseConfig:
     # confirms it (a real dropout, then bridged).
     max_gap_s: float = field(default=1.0, metadata={"range": (1e-3, None)})
     gravity_m_s2: float = field(default=9.80665, metadata={"range": (9.7, 9.9)})  # g_n = (0, 0, +g) in NED
+    in_flight_inflation: ImuInflationConfig = field(default_factory=ImuInflationConfig)  # of the dataset's Kalibr
 
 
 @dataclass(frozen=True)
@@ -43,6 +60,9 @@ class InitConfig:
 
     alignment_s: float = field(default=1.0, metadata={"range": (0.05, None)})  # IMU at rest used for roll/pitch
     gyro_bias_from_rest: bool = True  # initial gyro bias = mean rate at rest
+    # Where the nav frame starts: the first GPS fix (the paper), or the first pose at rest (no GPS, as on a real
+    # EuRoC sequence: IMU + VO, the IMU at the origin; needs gps.enabled false).
+    nav_origin: Literal["first_gps_fix", "first_pose"] = "first_gps_fix"
     heading_deg: float = field(default=0.0, metadata={"range": (-360.0, 360.0)})  # initial yaw in NED
     heading_error_deg: float = field(default=0.0, metadata={"range": (-180.0, 180.0)})  # added to heading_deg
     sigma_p_m: float = field(default=0.5, metadata={"range": _POS})  # floor; horizontal uses max(., h_acc)
@@ -130,6 +150,8 @@ class EkfConfig:
         rigid = np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) > 0
         if not rigid or not np.allclose(T[3], [0, 0, 0, 1]):
             raise ConfigError("vo.T_bc: not a rigid transform (rotation block must be orthonormal, last row 0 0 0 1)")
+        if self.init.nav_origin == "first_pose" and self.gps.enabled:
+            raise ConfigError("init.nav_origin: first_pose needs gps.enabled false (fixes need a geodetic origin)")
 
 
 def load_ekf_config(data: dict[str, Any] | None, path: str = "ekf") -> EkfConfig:
@@ -138,6 +160,6 @@ def load_ekf_config(data: dict[str, Any] | None, path: str = "ekf") -> EkfConfig
         return load(EkfConfig, data, path)
     except ConfigError as e:
         msg = str(e)
-        if msg.startswith("vo.T_bc") and path:  # raised by __post_init__, which does not know the path
+        if msg.startswith(("vo.T_bc", "init.nav_origin")) and path:  # raised by __post_init__ (no path)
             raise ConfigError(f"{path}.{msg}") from None
         raise

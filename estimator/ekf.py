@@ -185,6 +185,9 @@ class Ekf:
             return
         if not self._in_order("gps", fix.t_s):
             return
+        if self.config.init.nav_origin == "first_pose":  # the nav frame is not geodetic: nothing to fuse into
+            self.count("gps_disabled")
+            return
         if self.nav_origin is None:
             self.nav_origin = (float(fix.lat_deg), float(fix.lon_deg), float(fix.height_m))
         if self._x is None:
@@ -295,8 +298,10 @@ class Ekf:
     # ---- internals ----------------------------------------------------------------------------------
 
     def _try_initialise(self) -> None:
-        """Initialise at rest once alignment_s of IMU and a GPS fix are there (Sec. 5.2)."""
-        if self._init_fix is None or not self._align:
+        """Initialise at rest once alignment_s of IMU and a GPS fix are there (Sec. 5.2); with
+        ``init.nav_origin: first_pose`` the IMU alone (the nav origin is then the IMU's first pose)."""
+        from_pose = self.config.init.nav_origin == "first_pose"
+        if (self._init_fix is None and not from_pose) or not self._align:
             return
         t_first, t_last = self._align[0][0], self._align[-1][0]
         if t_last - t_first < self.config.init.alignment_s:
@@ -308,8 +313,8 @@ class Ekf:
             t_last,
             gyro,
             accel,
-            self._t_bg,
-            self._init_fix.h_acc_m,
+            np.zeros(3) if from_pose else self._t_bg,
+            0.0 if from_pose else self._init_fix.h_acc_m,
             self.config.init,
             self._baro_bias_sigma_m,
             self._gps_bias_sigma_m,

@@ -181,7 +181,7 @@ def _rectify(
         raise CalibrationError(f"{cam1}: resolution differs from cam0's")
     T_c1c0 = np.linalg.inv(T_c0c1)
     R1, R2, P1, P2, _, _, _ = cv2.stereoRectify(
-        K0, D0, K1, D1, size, T_c1c0[:3, :3], T_c1c0[:3, 3], flags=cv2.CALIB_ZERO_DISPARITY, alpha=0
+        K0, D0, K1, D1, size, T_c1c0[:3, :3], T_c1c0[:3, 3:4].copy(), flags=cv2.CALIB_ZERO_DISPARITY, alpha=0
     )
     baseline = -float(P2[0, 3]) / float(P2[0, 0])
     if baseline <= 0:

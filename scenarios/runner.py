@@ -8,13 +8,16 @@ from __future__ import annotations
 
 import threading
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 import pymap3d
 
+from estimator.config import EkfConfig
+from estimator.configure import configure
+from euroc.calibration import read_calibration
 from euroc.dataset import Dataset, read_dataset
 from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
 from evaluation.gates import format_gate
@@ -53,19 +56,11 @@ def default_out_dir(name: str) -> Path:
     return Path("runs") / name / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
 
 
-def configure_estimator(scenario: Scenario, ds: Dataset):
-    """Calibration from the dataset's sensor.yaml files (lever arm, camera extrinsics), as a user would, and
-    the initial heading from the truth at take-off (the paper aligns it with NED; the scenario may add an error)."""
-    est = scenario.estimator
-    gps_yaml, cam_yaml = ds.sensor_yaml.get("gps0", {}), ds.sensor_yaml.get("cam0", {})
-    if "t_bg_m" in gps_yaml:
-        est = replace(est, gps=replace(est.gps, t_bg_m=tuple(float(v) for v in gps_yaml["t_bg_m"])))
-    if "T_BS" in cam_yaml:
-        T = np.asarray(cam_yaml["T_BS"]["data"], float).reshape(4, 4)
-        est = replace(est, vo=replace(est.vo, T_bc=tuple(tuple(float(v) for v in row) for row in T)))
-    R_nb0 = so3.R_NED_ENU @ ds.ground_truth.R_wb[0]
-    yaw_deg = float(np.rad2deg(so3.euler_zyx_from_R(R_nb0)[2]))
-    return replace(est, init=replace(est.init, heading_deg=yaw_deg))
+def configure_estimator(scenario: Scenario, ds: Dataset) -> EkfConfig:
+    """The EKF for this dataset, as ``python -m estimator.run`` configures it (``estimator.configure``): the
+    calibration from the dataset's sensor.yaml files, the initial heading from the truth at take-off (the paper
+    aligns it with NED; the scenario may add an error)."""
+    return configure(scenario.estimator_data, ds, read_calibration(ds.root))
 
 
 def evaluation_origin(

@@ -30,6 +30,9 @@ class Scenario:
     variants: tuple[Variant, ...]
     gates: tuple[Gate, ...] = field(default_factory=tuple)
     source: str = ""
+    # the merged ``estimator:`` mapping (tuning.yaml under the scenario's): estimator.configure adds the
+    # dataset's calibration to it (``estimator`` above is the same without the dataset, for validation)
+    estimator_data: dict[str, Any] = field(default_factory=dict)
 
     @property
     def name(self) -> str:
@@ -46,7 +49,8 @@ def load_scenario(name_or_file: str, *, seed: int | None = None) -> Scenario:
 def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source: str = "") -> Scenario:
     sim = load_sim_spec(data, seed=seed)
     tuning = harness_tuning()
-    est = load_ekf_config(merge(tuning.get("estimator") or {}, data.get("estimator") or {}), "estimator")
+    est_data = merge(tuning.get("estimator") or {}, data.get("estimator") or {})
+    est = load_ekf_config(est_data, "estimator")
     vo = load(VoConfig, merge(tuning.get("vo") or {}, data.get("vo") or {}), "vo")
     variants_data = data.get("variants", ["ekf_no_vo", "ekf_ideal_vo"])
     if not isinstance(variants_data, list) or not variants_data:
@@ -65,7 +69,7 @@ def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source:
                 )
         if g.window not in windows:
             raise ConfigError(f"gates[{i}].window: {g.window!r} is not allowed; windows: {', '.join(windows)}")
-    return Scenario(sim, est, vo, tuple(variants_data), gates, source)
+    return Scenario(sim, est, vo, tuple(variants_data), gates, source, est_data)
 
 
 def harness_tuning() -> dict[str, Any]:

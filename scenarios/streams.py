@@ -1,39 +1,16 @@
-"""Time-ordered measurement streams for each estimator variant, and a fan-out of one frame stream to
-several consumers (the VO variants share one rendering pass)."""
+"""A fan-out of one frame stream to several consumers (the VO variants share one rendering pass); the
+arrival-order merge of the records is the estimator's (``estimator.arrival``, re-exported here)."""
 
 from __future__ import annotations
 
-import heapq
 import queue
 import threading
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator
 from typing import Any
 
-from measurements import ImuSample, Measurement
+from estimator.arrival import arrival_s, merge_streams, sort_by_arrival
 
-_PRIORITY = {"ImuSample": 0, "GpsFix": 1, "BaroSample": 2, "RelativePose": 3, "StereoFrame": 4}
-
-
-def arrival_s(record: Measurement) -> float:
-    """When a record reaches the estimator (IMU at its sample time)."""
-    if isinstance(record, ImuSample):
-        return record.t_s
-    t = getattr(record, "arrival_s", None)
-    return float(t) if t is not None else float(record.t_arrival_s)  # type: ignore[union-attr]
-
-
-def _key(record: Measurement) -> tuple[float, int]:
-    return arrival_s(record), _PRIORITY[type(record).__name__]
-
-
-def merge_streams(*streams: Iterable[Measurement]) -> Iterator[Measurement]:
-    """Merge streams that are each in arrival order into one stream in arrival order (lazy)."""
-    return heapq.merge(*streams, key=_key)
-
-
-def sort_by_arrival(records: Sequence[Measurement]) -> list[Measurement]:
-    return sorted(records, key=_key)
-
+__all__ = ["FanOut", "arrival_s", "merge_streams", "sort_by_arrival"]
 
 _DONE = object()
 

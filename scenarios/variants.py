@@ -15,13 +15,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from estimator.config import EkfConfig
-from estimator.pipeline import EstimatorResult, run_estimator
+from estimator.dataset_run import estimate
+from estimator.pipeline import EstimatorResult
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
 from estimator.vo.vo_only import gyro_prior, run_vo_only
 from euroc.dataset import Dataset
 from measurements import EstimateTrack, ImuSample, RelativePose, StereoFrame
-from scenarios.streams import merge_streams, sort_by_arrival
 
 FRAME_VARIANTS = ("ekf", "ekf_stereo_vo", "vo_only")
 
@@ -37,14 +37,6 @@ class VariantResult:
     vo_outputs: list[RelativePose] | None = None
     frames: list[StereoFrame] | None = None  # a subsample, with the tracked features, for the rerun recording
     features_px: dict[float, np.ndarray] | None = None
-
-
-def base_records(ds: Dataset, variant: str) -> list:
-    """Non-image records of a variant, in arrival order."""
-    records: list = [*ds.imu, *ds.gps, *ds.baro]
-    if variant == "ekf_ideal_vo":
-        records += ds.ideal_vo
-    return sort_by_arrival(records)
 
 
 def vo_config_for(variant: str, vo: VoConfig) -> VoConfig:
@@ -82,16 +74,15 @@ def run_ekf_variant(
 ) -> VariantResult:
     """One EKF variant over the dataset; frame variants also consume ``frames`` (time-ordered) and keep every
     ``keep_frames_every``-th of them (0: none) for the rerun recording."""
-    records: Iterable = base_records(ds, name)
     odometry = None
     if name in ("ekf", "ekf_stereo_vo"):
         if frames is None:
             raise ValueError(f"variant {name} needs rendered frames")
         odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(name, vo)), keep_frames_every)
-        records = merge_streams(records, frames)
     elif name not in ("ekf_no_vo", "ekf_ideal_vo"):
         raise ValueError(f"{name} is not an EKF variant")
-    res: EstimatorResult = run_estimator(records, ekf, odometry, progress=False)
+    # the same record assembly as python -m estimator.run
+    res: EstimatorResult = estimate(ds, ekf, frames if odometry else None, odometry, ideal_vo=name == "ekf_ideal_vo")
     vo_ms = res.timing.get("vo_ms_per_frame_median")
     timing = {
         "ekf_us_per_imu_median": res.timing.get("us_per_imu_median"),

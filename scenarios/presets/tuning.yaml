@@ -1,17 +1,20 @@
 # The tuning every scenario starts from: `estimator:` (the EKF) and `vo:` (the stereo VO); a scenario's own
 # `estimator:` and `vo:` blocks override it key by key.
 estimator:
-# As a user tunes an EKF for a real airframe: the IMU noise densities are what the IMU reads in flight on this
-# quadrotor, motor vibration included (measured on gps_outage_500s, seed 7: accelerometer error 0.29 m/s^2 and
-# gyro error 0.0078 rad/s RMS per 100 Hz sample while flying, i.e. 0.029 m/s^2/sqrt(Hz) and 7.8e-4
-# rad/s/sqrt(Hz) as white-noise densities), rounded up; the datasheet densities (80 ug/sqrt(Hz),
-# 0.03 deg/s/sqrt(Hz)) hold only with the motors stopped. Random walks: the MicroStrain's bias stability
-# (sim_world/sensors/presets/imu.yaml), with margin.
+# As a user tunes an EKF for a real airframe: the IMU noise is the dataset's Kalibr values (imu0/sensor.yaml, the
+# datasheet densities, valid with the motors stopped) inflated for flight, one factor per Kalibr key
+# (estimator.configure). Densities: what the IMU reads in flight on this quadrotor, motor vibration included
+# (measured on gps_outage_500s, seed 7: 0.029 m/s^2/sqrt(Hz), 7.8e-4 rad/s/sqrt(Hz)), rounded up to 0.04 and
+# 1.0e-3; random walks: the MicroStrain's bias stability with margin, 1.0e-4 and 1.0e-5. Each factor is that
+# value over the microstrain_3dm_gx3_35 preset's (sim_world/sensors/presets/imu.yaml), to full precision so
+# that the filter runs on the very numbers it ran on before the factors; a scenario with another IMU preset
+# keeps the factors, so the filter follows the IMU it flies.
   imu:
-    accelerometer_noise_density: 0.04     # m/s^2/sqrt(Hz)
-    gyroscope_noise_density: 1.0e-3       # rad/s/sqrt(Hz)
-    accelerometer_random_walk: 1.0e-4     # m/s^3/sqrt(Hz)
-    gyroscope_random_walk: 1.0e-5         # rad/s^2/sqrt(Hz)
+    in_flight_inflation:
+      accelerometer_noise_density: 50.98789037603569   # 0.04 / 7.845e-4
+      gyroscope_noise_density: 1.9098548510313216      # 1.0e-3 / 5.236e-4
+      accelerometer_random_walk: 4.653327128897162     # 1.0e-4 / 2.149e-5
+      gyroscope_random_walk: 2.0920502092050213        # 1.0e-5 / 4.780e-6
   # The barometer-bias state (beyond the paper) stays off, as in the paper. The simulated MS5611 drifts
   # (Gauss-Markov, 12 Pa ~ 1 m, tau 300 s) and the state models that: with ideal VO it helps (ci_outage,
   # seed 3, ekf_ideal_vo over the outage: z RMSE 0.88 m without, 0.33 m with; NEES 82 -> 6.6), but with the
