@@ -7,8 +7,10 @@ not stored in files, so a re-scored report has no NIS statistics).
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -22,6 +24,7 @@ from evaluation.report import write_report
 from evaluation.trajectory_io import read_run, write_estimate, write_ground_truth
 from evaluation.visualization import write_rrd
 from measurements import EstimateTrack, RelativePose, StereoFrame, UpdateRecord
+from measurements.config import merge
 
 DEFAULT_ALIGNMENT: dict[str, Alignment] = {"vo_only": "origin"}
 
@@ -45,14 +48,25 @@ def evaluate_run(
     frames: Iterable[StereoFrame] | None = None,
     vo_info: Iterable[RelativePose] | None = None,
     features_px: Mapping[float, np.ndarray] | None = None,
+    counters: Mapping[str, Mapping[str, int]] | None = None,
+    extra: Mapping[str, Any] | None = None,
+    stages_s: Mapping[str, float] | None = None,
+    previous: Mapping[str, Any] | None = None,
 ) -> dict:
     """Score every variant per window, check gates, write the run folder; returns the metrics.json document.
 
-    ``timing[variant]`` holds ``ekf_us_per_imu_median`` and ``vo_hz`` (missing: null). ``alignments``
-    defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav frame).
-    ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
+    The one writer of ``metrics.json`` (written last, once, when the folder is complete). ``timing[variant]``
+    is the variant's timing block: ``ekf_us_per_imu_median`` and ``vo_hz`` (missing: null) and any further
+    timings (``ekf_cpu_us_per_imu_mean|median``); ``counters[variant]`` its update counters; ``extra``
+    top-level keys (``nav_origin_fix_error_m``, ``controller_tracking``, ...). With ``stages_s`` (the stages
+    before scoring) this scoring is timed as ``stages_s.scoring_s`` and added to ``wall_s`` (the time so far).
+    ``previous``: the folder's earlier metrics.json (re-scoring), whose keys this scoring cannot recompute
+    (counters, stage times, update statistics, ...) are kept: keys are added, never removed.
+    ``alignments`` defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav
+    frame). ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
     """
+    t_start = time.perf_counter()
     out_dir = Path(out_dir)
     alignments = {**DEFAULT_ALIGNMENT, **(alignments or {})}
     updates = updates or {}
@@ -61,17 +75,18 @@ def evaluate_run(
         write_ground_truth(out_dir, gt)
         for name, est in estimates.items():
             write_estimate(out_dir, name, est)
-    variants = {
-        name: variant_entry(
-            score(est, gt, windows, alignments.get(name, "none"), updates.get(name), segment_lengths_m),
-            **dict(timing.get(name, {})),
-        )
-        for name, est in estimates.items()
-    }
-    doc = build_metrics(scenario, seed, wall_s, variants, check_gates(variants, gates))
-    write_metrics_json(out_dir / "metrics.json", doc)
+    variants = {}
+    for name, est in estimates.items():
+        align = alignments.get(name, "none")
+        entry = variant_entry(score(est, gt, windows, align, updates.get(name), segment_lengths_m))
+        entry["timing"].update(timing.get(name, {}))
+        if counters is not None and name in counters:
+            entry["counters"] = dict(counters[name])
+        variants[name] = entry
+    doc = {**build_metrics(scenario, seed, wall_s, variants, check_gates(variants, gates)), **(extra or {})}
+    if previous is not None:
+        doc = merge(dict(previous), doc)
     plots = write_plots(out_dir / "plots", gt, estimates, windows, updates or None, alignments)
-    write_report(out_dir / "report.md", doc, plots)
     if rrd:
         write_rrd(
             out_dir / "run.rrd",
@@ -85,6 +100,12 @@ def evaluate_run(
             features_px=features_px,
             alignments=alignments,
         )
+    if stages_s is not None:
+        scoring_s = time.perf_counter() - t_start
+        doc["wall_s"] = round(wall_s + scoring_s, 2)
+        doc["stages_s"] = {k: round(v, 2) for k, v in {**stages_s, "scoring_s": scoring_s}.items()}
+    write_report(out_dir / "report.md", doc, plots)
+    write_metrics_json(out_dir / "metrics.json", doc)
     return doc
 
 
@@ -112,4 +133,5 @@ def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dic
         gates,
         timing=timing,
         write_trajectories=False,
+        previous=old,
     )

@@ -22,9 +22,7 @@ from euroc.dataset import Dataset, read_dataset
 from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
-from evaluation.metrics_json import write_metrics_json
 from evaluation.pipeline import evaluate_run
-from evaluation.report import write_report
 from measurements import so3
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
@@ -97,7 +95,6 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
     results = _run_variants(scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0)
     stage["estimation_s"] = time.perf_counter() - t
 
-    t = time.perf_counter()
     nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
     if nav_origin is None:  # no EKF variant ran (vo_only alone): the EKF's origin would be the first fix
         if not ds.gps:
@@ -118,19 +115,19 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         windows,
         gates,
         updates={n: r.updates for n, r in results.items()},
-        timing={n: {k: r.timing.get(k) for k in ("ekf_us_per_imu_median", "vo_hz")} for n, r in results.items()},
+        timing={n: _timing(r) for n, r in results.items()},
         rrd=options.rerun,
         gps_fixes_n=gps_fixes_in_nav(ds.gps, eval_origin),
         vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
         frames=results["ekf"].frames if "ekf" in results else None,
         features_px=results["ekf"].features_px if "ekf" in results else None,
+        counters={n: r.counters for n, r in results.items()},
+        extra={
+            "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],
+            "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
+        },
+        stages_s=stage,
     )
-    stage["scoring_s"] = time.perf_counter() - t
-    extra = {
-        "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],
-        "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
-    }
-    doc = _finish(out_dir, doc, time.perf_counter() - wall0, stage, results, extra)
     return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
 
 
@@ -185,21 +182,15 @@ def _initial_camera_pose_nav(ds: Dataset, est_cfg) -> np.ndarray:
     return T_nb @ np.asarray(est_cfg.vo.T_bc)
 
 
-def _finish(out_dir: Path, doc: dict, wall_s: float, stage: dict[str, float], results, extra: dict) -> dict:
-    """Record the wall time, stage times, per-variant counters and ``extra`` in metrics.json (atomically)."""
-    doc = {**doc, **extra}
-    doc["wall_s"] = round(wall_s, 2)
-    doc["stages_s"] = {k: round(v, 2) for k, v in stage.items()}
-    for name, r in results.items():
-        doc["variants"][name]["counters"] = r.counters
-        # Thread CPU time: the variants share the interpreter (and the GIL) with the VO threads, so wall-clock
-        # per-sample figures include waiting; CPU time is the cost.
-        for key in ("cpu_us_per_imu_mean", "cpu_us_per_imu_median"):
-            cpu = r.timing.get(key)
-            doc["variants"][name]["timing"][f"ekf_{key}"] = round(cpu, 1) if cpu else None
-    write_metrics_json(out_dir / "metrics.json", doc)
-    write_report(out_dir / "report.md", doc, sorted((out_dir / "plots").glob("*.png")))
-    return doc
+def _timing(r: VariantResult) -> dict[str, float | None]:
+    """A variant's metrics.json timing block. Thread CPU time beside the wall-clock figures: the variants share
+    the interpreter (and the GIL) with the VO threads, so wall-clock per-sample figures include waiting; CPU
+    time is the cost."""
+    out = {k: r.timing.get(k) for k in ("ekf_us_per_imu_median", "vo_hz")}
+    for key in ("cpu_us_per_imu_mean", "cpu_us_per_imu_median"):
+        cpu = r.timing.get(key)
+        out[f"ekf_{key}"] = round(cpu, 1) if cpu else None
+    return out
 
 
 def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:

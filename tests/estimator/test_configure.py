@@ -34,5 +34,5 @@ def test_a_stated_extrinsic_must_agree(euroc_sequence) -> None:
     off[0, 3] += 0.01
     with pytest.raises(ConfigError, match=r"estimator\.vo\.T_bc: .* disagrees with the dataset's cam0"):
         configure({"vo": {"T_bc": off.tolist()}}, ds, calib)
-    with pytest.raises(ConfigError, match="first_pose needs gps.enabled false"):
+    with pytest.raises(ConfigError, match=r"first_pose needs gps\.enabled false"):
         configure({"init": {"nav_origin": "first_pose"}, "gps": {"enabled": True}}, ds, calib)
