@@ -84,3 +84,22 @@ def gps_fixes_in_nav(fixes: Sequence[GpsFix], nav_origin: tuple[float, float, fl
     lat, lon, h = (np.array([getattr(f, k) for f in fixes]) for k in ("lat_deg", "lon_deg", "height_m"))
     n, e, d = pymap3d.geodetic2ned(lat, lon, h, *nav_origin)
     return np.array([f.t_s for f in fixes]), np.column_stack([n, e, d])
+
+
+def evaluation_origin(
+    fixes: Sequence[GpsFix], gt: GroundTruthTrack, nav_origin: tuple[float, float, float], t_bg_m: Sequence[float]
+) -> tuple[tuple[float, float, float], np.ndarray]:
+    """The nav frame's origin for scoring: the antenna's TRUE position at the estimator's first GPS fix.
+
+    The estimator puts its origin at the first fix as measured (``nav_origin``, the fix among ``fixes``);
+    that fix's own error (up to metres, vertical twice horizontal) is a constant no estimator without an
+    absolute reference can observe. As the paper does (its truth is GPS and barometer minus their values at
+    take-off, Fig. 13), scores are taken relative to the true take-off position; the first fix's error is
+    reported beside them (NED, metres). ``t_bg_m``: the antenna in body FRD.
+    """
+    fix = min(fixes, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
+    i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
+    p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(t_bg_m, dtype=float)
+    lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)
+    error_ned = np.array(pymap3d.geodetic2ned(*nav_origin, lat, lon, h))
+    return (float(lat), float(lon), float(h)), error_ned

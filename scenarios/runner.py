@@ -13,13 +13,12 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-import pymap3d
 
 from estimator.config import EkfConfig
 from estimator.configure import configure
 from euroc.calibration import read_calibration
 from euroc.dataset import Dataset, read_dataset
-from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
+from evaluation.frames import evaluation_origin, gps_fixes_in_nav, ground_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
 from evaluation.pipeline import evaluate_run
@@ -61,25 +60,6 @@ def configure_estimator(scenario: Scenario, ds: Dataset) -> EkfConfig:
     return configure(scenario.estimator_data, ds, read_calibration(ds.root))
 
 
-def evaluation_origin(
-    ds: Dataset, nav_origin: tuple[float, float, float], est_cfg
-) -> tuple[tuple[float, float, float], np.ndarray]:
-    """The nav frame's origin for scoring: the antenna's TRUE position at the estimator's first GPS fix.
-
-    The estimator puts its origin at the first fix as measured; that fix's own error (up to metres, vertical
-    twice horizontal) is a constant no estimator without an absolute reference can observe. As the paper
-    does (its truth is GPS and barometer minus their values at take-off, Fig. 13), scores are taken relative
-    to the true take-off position; the first fix's error is reported beside them (NED, metres).
-    """
-    gt = ds.ground_truth
-    fix = min(ds.gps, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
-    i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
-    p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(est_cfg.gps.t_bg_m)
-    lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)
-    error_ned = np.array(pymap3d.geodetic2ned(*nav_origin, lat, lon, h))
-    return (float(lat), float(lon), float(h)), error_ned
-
-
 def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
     wall0 = time.perf_counter()
     variants = options.variants or scenario.variants
@@ -100,7 +80,7 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         if not ds.gps:
             raise RuntimeError(f"{root}: the dataset has no GPS fix to put the nav origin at")
         nav_origin = (ds.gps[0].lat_deg, ds.gps[0].lon_deg, ds.gps[0].height_m)
-    eval_origin, origin_error_m = evaluation_origin(ds, nav_origin, est_cfg)
+    eval_origin, origin_error_m = evaluation_origin(ds.gps, ds.ground_truth, nav_origin, est_cfg.gps.t_bg_m)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
     duration = float(ds.ground_truth.t_s[-1])
     windows = make_windows(duration, gps_outages(scenario.sim))

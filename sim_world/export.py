@@ -66,7 +66,9 @@ def write_dataset(sim: Simulation, root: Path, *, images: bool = False, progress
     if images:
         from sim_world.render.dataset import write_frames
 
-        frames = frame_stream_from_truth(spec, sim.camera_times_s, sim.sensors.ground_truth, progress=progress)
+        # from the truth as written (the runner renders from the folder it reads: the same frames, bit for bit)
+        gt = dataset.read_dataset(root).ground_truth
+        frames = frame_stream_from_truth(spec, sim.camera_times_s, gt, progress=progress)
         write_frames(frames, root / "mav0", spec.camera.rate_hz)
     atomic_write_text(root / "scenario.yaml", yaml.safe_dump(spec.resolved, sort_keys=False))
 
