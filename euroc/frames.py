@@ -40,4 +40,4 @@ def iter_frames(dataset_dir: Path, limit: int | None = None) -> Iterator[StereoF
         if rect is not None:
             left = cv2.remap(left, *rect.map_left, cv2.INTER_LINEAR)
             right = cv2.remap(right, *rect.map_right, cv2.INTER_LINEAR)
-        yield StereoFrame(t_s=int(stamp) * 1e-9, left=left, right=right, calib=calib)
+        yield StereoFrame(t_s=int(stamp) / 1e9, left=left, right=right, calib=calib)  # as euroc.dataset reads times

@@ -31,8 +31,11 @@ STAMP = ".mavfusion_hash"
 DEFAULT_CACHE = Path(".cache") / "datasets"
 
 
-def write_dataset(sim: Simulation, root: Path, *, images: bool = False, progress: bool = False) -> None:
-    """Write every stream of ``sim`` under ``root`` (``root/mav0/...`` and ``root/scenario.yaml``)."""
+def write_dataset(
+    sim: Simulation, root: Path, *, images: bool = False, progress: bool = False, max_frames: int | None = None
+) -> None:
+    """Write every stream of ``sim`` under ``root`` (``root/mav0/...`` and ``root/scenario.yaml``); with
+    ``images``, the first ``max_frames`` stereo frames (all when None)."""
     spec, cfg = sim.spec, sim.spec.sensors
     identity = {"cols": 4, "rows": 4, "data": [float(v) for v in np.eye(4).ravel()]}
     dataset.write_imu(
@@ -68,7 +71,7 @@ def write_dataset(sim: Simulation, root: Path, *, images: bool = False, progress
 
         # from the truth as written (the runner renders from the folder it reads: the same frames, bit for bit)
         gt = dataset.read_dataset(root).ground_truth
-        frames = frame_stream_from_truth(spec, sim.camera_times_s, gt, progress=progress)
+        frames = frame_stream_from_truth(spec, sim.camera_times_s[:max_frames], gt, progress=progress)
         write_frames(frames, root / "mav0", spec.camera.rate_hz)
     atomic_write_text(root / "scenario.yaml", yaml.safe_dump(spec.resolved, sort_keys=False))
 
@@ -120,6 +123,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, required=True, help="dataset folder to write")
     p.add_argument("--images", action="store_true", help="also render and write cam0/cam1 PNG images")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--format", default="euroc", choices=("euroc", "rosbag1", "rosbag2"),
+                   help="EuRoC folder (default), or a ROS 1 bag DIR/<name>.bag, or a ROS 2 bag folder DIR/<name>")
+    p.add_argument("--frames", type=int, help="with --images: only the first N stereo frames")
     p.add_argument("--no-progress", action="store_true")
     args = p.parse_args(argv)
     try:
@@ -127,9 +133,17 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    if args.frames is not None and args.frames < 1:
+        print("error: --frames: expected a positive number", file=sys.stderr)
+        return 2
     sim = simulate(spec, progress=not args.no_progress)
     args.out.mkdir(parents=True, exist_ok=True)
-    write_dataset(sim, args.out, images=args.images, progress=not args.no_progress)
+    if args.format == "euroc":
+        write_dataset(sim, args.out, images=args.images, progress=not args.no_progress, max_frames=args.frames)
+    else:
+        bag = _write_bag(sim, args.out, args.format, args.images, args.frames, not args.no_progress)
+        if bag is None:
+            return 2
     n = sim.sensors
     print(
         f"wrote {args.out}: {len(n.imu.t_s)} IMU, {len(n.gps)} GPS, {len(n.baro)} baro, {len(sim.camera_times_s)}"
@@ -138,6 +152,24 @@ def main(argv: list[str] | None = None) -> int:
         f" flight {sim.timing_s['flight_s']:.1f} s, sensors {sim.timing_s['sensors_s']:.1f} s"
     )
     return 0
+
+
+def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int | None, progress: bool) -> Path | None:
+    """The EuRoC folder in a temporary folder beside ``out``, then as a bag (``euroc.rosbag``)."""
+    from euroc.rosbag import bag_path, write_bag
+
+    path = bag_path(out, sim.spec.name, fmt)  # type: ignore[arg-type]
+    if path.exists():
+        print(f"error: {path}: exists (a bag is never overwritten)", file=sys.stderr)
+        return None
+    tmp = Path(tempfile.mkdtemp(prefix=".euroc.", dir=out))
+    try:
+        write_dataset(sim, tmp, images=images, progress=progress, max_frames=frames)
+        counts = write_bag(tmp, path, fmt)  # type: ignore[arg-type]
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print(f"wrote {path}: " + ", ".join(f"{t} {n}" for t, n in counts.items()))
+    return path
 
 
 if __name__ == "__main__":
