@@ -52,6 +52,7 @@ def evaluate_run(
     extra: Mapping[str, Any] | None = None,
     stages_s: Mapping[str, float] | None = None,
     previous: Mapping[str, Any] | None = None,
+    variant_errors: Mapping[str, str] | None = None,
 ) -> dict:
     """Score every variant per window, check gates, write the run folder; returns the metrics.json document.
 
@@ -62,6 +63,8 @@ def evaluate_run(
     before scoring) this scoring is timed as ``stages_s.scoring_s`` and added to ``wall_s`` (the time so far).
     ``previous``: the folder's earlier metrics.json (re-scoring), whose keys this scoring cannot recompute
     (counters, stage times, update statistics, ...) are kept: keys are added, never removed.
+    ``variant_errors``: variants that delivered no trajectory (an external command that failed), by name: the
+    reason. They are recorded as ``variant_errors`` and fail the run (``passed`` false); the others are scored.
     ``alignments`` defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav
     frame). ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
@@ -86,6 +89,9 @@ def evaluate_run(
     doc = {**build_metrics(scenario, seed, wall_s, variants, check_gates(variants, gates)), **(extra or {})}
     if previous is not None:
         doc = merge(dict(previous), doc)
+    if variant_errors:
+        doc["variant_errors"] = dict(variant_errors)
+        doc["passed"] = False
     plots = write_plots(out_dir / "plots", gt, estimates, windows, updates or None, alignments)
     if rrd:
         write_rrd(

@@ -147,6 +147,12 @@ def _timing(variants: Mapping[str, Mapping]) -> list[str]:
     return ["## Timing", "", *_table(["variant", "EKF µs per IMU sample (median)", "VO rate [Hz]"], rows)]
 
 
+def _variant_errors(errors: Mapping[str, str]) -> list[str]:
+    if not errors:
+        return []
+    return ["## Variants without a result", "", *[f"- **{n}**: {msg}" for n, msg in errors.items()], ""]
+
+
 def render_report(doc: Mapping, plots: Iterable[str] = ()) -> str:
     """Markdown text of the report for a metrics.json document; ``plots`` are links relative to the report."""
     variants = doc["variants"]
@@ -159,6 +165,7 @@ def render_report(doc: Mapping, plots: Iterable[str] = ()) -> str:
         *_table_1(variants),
         *_accuracy(variants),
         *_gates(doc["gates"]),
+        *_variant_errors(doc.get("variant_errors") or {}),
         *_updates(variants),
         *_timing(variants),
     ]

@@ -58,12 +58,13 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     try:
         scenario = load_scenario(args.scenario, seed=args.seed)
-        variants = scenario.variants
+        variants = None  # every variant of the scenario, external ones included
         if args.variants:
             variants = tuple(v.strip() for v in args.variants.split(",") if v.strip())
-            bad = [v for v in variants if v not in VARIANTS]
+            allowed = (*VARIANTS, *(e.name for e in scenario.external))
+            bad = [v for v in variants if v not in allowed]
             if bad or not variants:
-                raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(VARIANTS)}")
+                raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(allowed)}")
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE

@@ -6,6 +6,7 @@ core) and a fan-out hands each frame to every VO variant, each in its own thread
 
 from __future__ import annotations
 
+import shutil
 import threading
 import time
 from dataclasses import dataclass
@@ -22,7 +23,8 @@ from evaluation.frames import evaluation_origin, gps_fixes_in_nav, ground_truth_
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
 from evaluation.pipeline import evaluate_run
-from measurements import so3
+from measurements import EstimateTrack, so3
+from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
 from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
@@ -71,9 +73,14 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
     stage["dataset_s"] = time.perf_counter() - wall0
     est_cfg = configure_estimator(scenario, ds)
 
+    external = [e for e in scenario.external if options.variants is None or e.name in options.variants]
+    variants = tuple(v for v in variants if v not in {e.name for e in scenario.external})
     t = time.perf_counter()
     results = _run_variants(scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0)
     stage["estimation_s"] = time.perf_counter() - t
+    ext_tracks, ext_errors = _run_external(scenario, ds, external, out_dir, options.progress)
+    if external:
+        stage["external_s"] = time.perf_counter() - t - stage["estimation_s"]
 
     nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
     if nav_origin is None:  # no EKF variant ran (vo_only alone): the EKF's origin would be the first fix
@@ -84,16 +91,18 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
     duration = float(ds.ground_truth.t_s[-1])
     windows = make_windows(duration, gps_outages(scenario.sim))
-    gates = [g for g in scenario.gates if g.variant in variants and (g.ratio_to is None or g.ratio_to in variants)]
+    scored = (*variants, *ext_tracks)
+    gates = [g for g in scenario.gates if g.variant in scored and (g.ratio_to is None or g.ratio_to in scored)]
     doc = evaluate_run(
         out_dir,
         scenario.name,
         scenario.sim.seed,
         time.perf_counter() - wall0,
         gt_nav,
-        {n: r.track for n, r in results.items()},
+        {**{n: r.track for n, r in results.items()}, **ext_tracks},
         windows,
         gates,
+        alignments={e.name: e.alignment for e in external},
         updates={n: r.updates for n, r in results.items()},
         timing={n: _timing(r) for n, r in results.items()},
         rrd=options.rerun,
@@ -107,6 +116,7 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
             "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
         },
         stages_s=stage,
+        variant_errors=ext_errors,
     )
     return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
 
@@ -152,6 +162,39 @@ def _run_variants(
     return {name: results[name] for name in variants}
 
 
+def _run_external(
+    scenario: Scenario, ds: Dataset, external: list[ExternalVariant], out_dir: Path, progress: bool
+) -> tuple[dict[str, EstimateTrack], dict[str, str]]:
+    """Each external command over the dataset folder (with images where it asks for them): trajectories by
+    name, and the errors of those that delivered none (the others go on)."""
+    tracks: dict[str, EstimateTrack] = {}
+    errors: dict[str, str] = {}
+    with_images: Path | None = None
+    for e in external:
+        dataset_dir = ds.root
+        if e.images:
+            if with_images is None:
+                with_images = _dataset_with_images(scenario, ds, out_dir / "external" / "dataset", progress)
+            dataset_dir = with_images
+        try:
+            tracks[e.name] = run_external(e, dataset_dir, out_dir / "external" / e.name)
+        except ExternalVariantError as err:
+            errors[e.name] = str(err)
+    return tracks, errors
+
+
+def _dataset_with_images(scenario: Scenario, ds: Dataset, dest: Path, progress: bool) -> Path:
+    """A copy of the dataset folder with its stereo PNGs (rendered as the VO variants see them)."""
+    from sim_world.render.dataset import write_frames
+
+    if dest.exists():
+        shutil.rmtree(dest)
+    shutil.copytree(ds.root, dest)
+    frames = frame_stream_from_truth(scenario.sim, ds.camera_times_s, ds.ground_truth, progress=progress)
+    write_frames(frames, dest / "mav0", scenario.sim.camera.rate_hz)
+    return dest
+
+
 def _initial_camera_pose_nav(ds: Dataset, est_cfg) -> np.ndarray:
     """True left-camera pose in nav at the first frame (vo_only starts there and is origin-aligned anyway)."""
     gt = ds.ground_truth
@@ -184,5 +227,8 @@ def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:
             )
     for g in doc["gates"]:
         lines.append("  " + format_gate(g))
-    lines.append("PASSED" if doc["passed"] else "FAILED: a gate did not pass")
+    for msg in (doc.get("variant_errors") or {}).values():
+        lines.append(f"  ERROR {msg}")
+    failed = "an external variant gave no result" if doc.get("variant_errors") else "a gate did not pass"
+    lines.append("PASSED" if doc["passed"] else f"FAILED: {failed}")
     return "\n".join(lines)

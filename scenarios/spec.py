@@ -14,6 +14,7 @@ from estimator.vo.config import VoConfig
 from evaluation.gates import Gate, load_gates
 from evaluation.metrics import make_windows
 from measurements.config import ConfigError, load, merge
+from scenarios.external import ExternalVariant, load_external
 from sim_world.sensors.events import GpsOutage, of_type
 from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
 
@@ -33,6 +34,7 @@ class Scenario:
     # the merged ``estimator:`` mapping (tuning.yaml under the scenario's): estimator.configure adds the
     # dataset's calibration to it (``estimator`` above is the same without the dataset, for validation)
     estimator_data: dict[str, Any] = field(default_factory=dict)
+    external: tuple[ExternalVariant, ...] = ()  # external estimators, scored beside ``variants``
 
     @property
     def name(self) -> str:
@@ -55,9 +57,19 @@ def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source:
     variants_data = data.get("variants", ["ekf_no_vo", "ekf_ideal_vo"])
     if not isinstance(variants_data, list) or not variants_data:
         raise ConfigError(f"variants: expected a non-empty list; allowed values: {', '.join(VARIANTS)}")
+    external: list[ExternalVariant] = []
     for i, v in enumerate(variants_data):
-        if v not in VARIANTS:
-            raise ConfigError(f"variants[{i}]: {v!r} is not allowed; allowed values: {', '.join(VARIANTS)}")
+        if isinstance(v, dict):  # an external estimator (scenarios.external)
+            external.append(load_external(v, f"variants[{i}]", VARIANTS))
+        elif v not in VARIANTS:
+            raise ConfigError(
+                f"variants[{i}]: {v!r} is not allowed; allowed values: {', '.join(VARIANTS)}, or a mapping "
+                "{name, command, output} for an external estimator"
+            )
+    builtin = [v for v in variants_data if not isinstance(v, dict)]
+    variants_data = builtin + [e.name for e in external]
+    if len(set(variants_data)) != len(variants_data):
+        raise ConfigError(f"variants: a name appears twice in {', '.join(variants_data)}")
     gates = tuple(load_gates(data.get("gates") or [], "gates"))
     windows = window_names(sim)
     for i, g in enumerate(gates):
@@ -69,7 +81,7 @@ def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source:
                 )
         if g.window not in windows:
             raise ConfigError(f"gates[{i}].window: {g.window!r} is not allowed; windows: {', '.join(windows)}")
-    return Scenario(sim, est, vo, tuple(variants_data), gates, source, est_data)
+    return Scenario(sim, est, vo, tuple(builtin), gates, source, est_data, tuple(external))
 
 
 def harness_tuning() -> dict[str, Any]:
