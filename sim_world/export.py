@@ -1,9 +1,10 @@
 """``python -m sim_world.export NAME_OR_FILE --out DIR [--images] [--seed N]``: a scenario's dataset folder.
 
 The EuRoC-layout folder of DESIGN.md §3 (``euroc.dataset``); ``--frames N`` keeps the first N stereo frames
-only, ``--format rosbag1|rosbag2`` writes the same streams as a ROS bag instead (``euroc.rosbag``). Datasets are cached by a hash of
-everything that made them (resolved scenario, seed, simulator source): :func:`ensure_dataset` returns the
-cached folder when its stamp matches, else simulates and writes it (into a temporary folder, renamed).
+only, ``--format rosbag1|rosbag2`` writes the same streams as a ROS bag instead (``euroc.rosbag``).
+Datasets are cached by a hash of everything that made them (resolved scenario, seed, simulator source):
+:func:`ensure_dataset` returns the cached folder when its stamp matches, else simulates and writes it (into
+a temporary folder, renamed).
 """
 
 from __future__ import annotations
