@@ -125,8 +125,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, required=True, help="dataset folder to write")
     p.add_argument("--images", action="store_true", help="also render and write cam0/cam1 PNG images")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
-    p.add_argument("--format", default="euroc", choices=("euroc", "rosbag1", "rosbag2"),
-                   help="EuRoC folder (default), or a ROS 1 bag DIR/<name>.bag, or a ROS 2 bag folder DIR/<name>")
+    p.add_argument(
+        "--format",
+        default="euroc",
+        choices=("euroc", "rosbag1", "rosbag2"),
+        help="EuRoC folder (default), or a ROS 1 bag DIR/<name>.bag, or a ROS 2 bag folder DIR/<name>",
+    )
     p.add_argument("--frames", type=int, help="with --images: only the first N stereo frames")
     p.add_argument("--no-progress", action="store_true")
     args = p.parse_args(argv)
