@@ -51,3 +51,20 @@ def test_bench_on_dataset_and_bad_folder(tmp_path: Path, low_sequence: Synthetic
     assert "ms/frame" in out and "optimisation" in out
     assert bench.main([str(tmp_path / "missing")]) == 2
     assert "sensor.yaml: missing" in capsys.readouterr().err
+
+
+def test_raw_euroc_pair_is_rectified(euroc_sequence) -> None:
+    """A raw pair (radtan, two T_BS, no baseline_m): the rectified calibration keeps the rig's geometry, and the
+    rectified images line up (a feature's row is the same in both)."""
+    root, truth = euroc_sequence
+    calib = read_calibration(root)
+    assert calib.baseline_m == pytest.approx(truth["calib"].baseline_m, rel=1e-9)
+    np.testing.assert_allclose(calib.T_bc, truth["calib"].T_bc, atol=1e-9)  # parallel cameras: R1 = I
+    frame = next(iter_frames(root, limit=1))
+    assert frame.left.shape == (calib.height_px, calib.width_px) and frame.calib.fx_px == calib.fx_px
+    orb = cv2.ORB_create(500)
+    kl, dl = orb.detectAndCompute(frame.left, None)
+    kr, dr = orb.detectAndCompute(frame.right, None)
+    matches = cv2.BFMatcher(cv2.NORM_HAMMING, crossCheck=True).match(dl, dr)
+    dv = np.array([kl[m.queryIdx].pt[1] - kr[m.trainIdx].pt[1] for m in matches])
+    assert len(matches) > 50 and np.median(np.abs(dv)) < 0.5  # px: epipolar lines are rows
