@@ -1,6 +1,8 @@
 """The stochastic-cloning EKF of Song, Nuske, Scherer (Sensors 2017, Sec. 4) on measurement records.
 
-Entry point: ``estimator.pipeline.run_estimator(records, config, odometry=None) -> EstimatorResult``.
+Entry point: ``estimator.pipeline.run_estimator(records, config, odometry=None) -> EstimatorResult``; on a
+dataset folder (EuRoC layout, read through ``euroc``): ``python -m estimator.run DATASET --out DIR``
+(``dataset_run``), configured from the folder's sensor.yaml files by ``configure``.
 
 - ``config``: ``EkfConfig`` (load from YAML with ``estimator.config.load_ekf_config``).
 - ``state``: the nominal ``NavState`` and the named error-state slices ``IDX`` (Eq. 19, 20, 26; optional
@@ -13,6 +15,7 @@ Entry point: ``estimator.pipeline.run_estimator(records, config, odometry=None) 
 - ``alignment``: roll/pitch at rest (Sec. 5.2), heading from the config, P(0) of Eq. 30.
 - ``ekf``: the filter with its ring buffer for delayed measurements (Sec. 4.4, Fig. 8).
 - ``odometry``: the ``FrameOdometry`` protocol the VO (``estimator.vo``) implements.
+- ``arrival``: records in arrival order (the input contract), shared with the scenario runner.
 - ``synthetic`` / ``bench``: a synthetic measurement stream and ``python -m estimator.bench`` (thread CPU
   time per IMU sample at the harness's rates and at the older stress rates).
 

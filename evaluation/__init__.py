@@ -2,5 +2,6 @@
 
 Reads ground truth and estimates from records or run-folder files; never imports sim_world, estimator,
 scenarios or mujoco. Entry points: :func:`evaluation.pipeline.evaluate_run` (score and write a run folder),
-:func:`evaluation.pipeline.rescore_run` (re-score a run folder from its files).
+:func:`evaluation.pipeline.rescore_run` (re-score a run folder from its files), ``python -m evaluation.score``
+(any trajectory against a dataset folder, or beside a run folder's variants).
 """
