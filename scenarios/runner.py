@@ -6,26 +6,28 @@ core) and a fan-out hands each frame to every VO variant, each in its own thread
 
 from __future__ import annotations
 
+import shutil
 import threading
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-import pymap3d
 
-from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
+from estimator.config import EkfConfig
+from estimator.configure import configure
+from euroc.calibration import read_calibration
+from euroc.dataset import Dataset, read_dataset
+from evaluation.frames import evaluation_origin, gps_fixes_in_nav, ground_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
-from evaluation.metrics_json import write_metrics_json
 from evaluation.pipeline import evaluate_run
-from evaluation.report import write_report
-from measurements import so3
+from measurements import EstimateTrack, so3
+from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
 from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
-from sim_world.dataset import Dataset, read_dataset
 from sim_world.export import DEFAULT_CACHE, ensure_dataset, frame_stream_from_truth
 
 RRD_FRAME_EVERY = 10  # with --rerun, every 10th stereo frame (1 Hz) goes into run.rrd with its tracked features
@@ -53,38 +55,11 @@ def default_out_dir(name: str) -> Path:
     return Path("runs") / name / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
 
 
-def configure_estimator(scenario: Scenario, ds: Dataset):
-    """Calibration from the dataset's sensor.yaml files (lever arm, camera extrinsics), as a user would, and
-    the initial heading from the truth at take-off (the paper aligns it with NED; the scenario may add an error)."""
-    est = scenario.estimator
-    gps_yaml, cam_yaml = ds.sensor_yaml.get("gps0", {}), ds.sensor_yaml.get("cam0", {})
-    if "t_bg_m" in gps_yaml:
-        est = replace(est, gps=replace(est.gps, t_bg_m=tuple(float(v) for v in gps_yaml["t_bg_m"])))
-    if "T_BS" in cam_yaml:
-        T = np.asarray(cam_yaml["T_BS"]["data"], float).reshape(4, 4)
-        est = replace(est, vo=replace(est.vo, T_bc=tuple(tuple(float(v) for v in row) for row in T)))
-    R_nb0 = so3.R_NED_ENU @ ds.ground_truth.R_wb[0]
-    yaw_deg = float(np.rad2deg(so3.euler_zyx_from_R(R_nb0)[2]))
-    return replace(est, init=replace(est.init, heading_deg=yaw_deg))
-
-
-def evaluation_origin(
-    ds: Dataset, nav_origin: tuple[float, float, float], est_cfg
-) -> tuple[tuple[float, float, float], np.ndarray]:
-    """The nav frame's origin for scoring: the antenna's TRUE position at the estimator's first GPS fix.
-
-    The estimator puts its origin at the first fix as measured; that fix's own error (up to metres, vertical
-    twice horizontal) is a constant no estimator without an absolute reference can observe. As the paper
-    does (its truth is GPS and barometer minus their values at take-off, Fig. 13), scores are taken relative
-    to the true take-off position; the first fix's error is reported beside them (NED, metres).
-    """
-    gt = ds.ground_truth
-    fix = min(ds.gps, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
-    i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
-    p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(est_cfg.gps.t_bg_m)
-    lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)
-    error_ned = np.array(pymap3d.geodetic2ned(*nav_origin, lat, lon, h))
-    return (float(lat), float(lon), float(h)), error_ned
+def configure_estimator(scenario: Scenario, ds: Dataset) -> EkfConfig:
+    """The EKF for this dataset, as ``python -m estimator.run`` configures it (``estimator.configure``): the
+    calibration from the dataset's sensor.yaml files, the initial heading from the truth at take-off (the paper
+    aligns it with NED; the scenario may add an error)."""
+    return configure(scenario.estimator_data, ds, read_calibration(ds.root))
 
 
 def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
@@ -98,44 +73,51 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
     stage["dataset_s"] = time.perf_counter() - wall0
     est_cfg = configure_estimator(scenario, ds)
 
+    external = [e for e in scenario.external if options.variants is None or e.name in options.variants]
+    variants = tuple(v for v in variants if v not in {e.name for e in scenario.external})
     t = time.perf_counter()
     results = _run_variants(scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0)
     stage["estimation_s"] = time.perf_counter() - t
+    ext_tracks, ext_errors = _run_external(scenario, ds, external, out_dir, options.progress)
+    if external:
+        stage["external_s"] = time.perf_counter() - t - stage["estimation_s"]
 
-    t = time.perf_counter()
     nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
     if nav_origin is None:  # no EKF variant ran (vo_only alone): the EKF's origin would be the first fix
         if not ds.gps:
             raise RuntimeError(f"{root}: the dataset has no GPS fix to put the nav origin at")
         nav_origin = (ds.gps[0].lat_deg, ds.gps[0].lon_deg, ds.gps[0].height_m)
-    eval_origin, origin_error_m = evaluation_origin(ds, nav_origin, est_cfg)
+    eval_origin, origin_error_m = evaluation_origin(ds.gps, ds.ground_truth, nav_origin, est_cfg.gps.t_bg_m)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
     duration = float(ds.ground_truth.t_s[-1])
     windows = make_windows(duration, gps_outages(scenario.sim))
-    gates = [g for g in scenario.gates if g.variant in variants and (g.ratio_to is None or g.ratio_to in variants)]
+    scored = (*variants, *ext_tracks)
+    gates = [g for g in scenario.gates if g.variant in scored and (g.ratio_to is None or g.ratio_to in scored)]
     doc = evaluate_run(
         out_dir,
         scenario.name,
         scenario.sim.seed,
         time.perf_counter() - wall0,
         gt_nav,
-        {n: r.track for n, r in results.items()},
+        {**{n: r.track for n, r in results.items()}, **ext_tracks},
         windows,
         gates,
+        alignments={e.name: e.alignment for e in external},
         updates={n: r.updates for n, r in results.items()},
-        timing={n: {k: r.timing.get(k) for k in ("ekf_us_per_imu_median", "vo_hz")} for n, r in results.items()},
+        timing={n: _timing(r) for n, r in results.items()},
         rrd=options.rerun,
         gps_fixes_n=gps_fixes_in_nav(ds.gps, eval_origin),
         vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
         frames=results["ekf"].frames if "ekf" in results else None,
         features_px=results["ekf"].features_px if "ekf" in results else None,
+        counters={n: r.counters for n, r in results.items()},
+        extra={
+            "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],
+            "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
+        },
+        stages_s=stage,
+        variant_errors=ext_errors,
     )
-    stage["scoring_s"] = time.perf_counter() - t
-    extra = {
-        "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],
-        "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
-    }
-    doc = _finish(out_dir, doc, time.perf_counter() - wall0, stage, results, extra)
     return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
 
 
@@ -180,6 +162,39 @@ def _run_variants(
     return {name: results[name] for name in variants}
 
 
+def _run_external(
+    scenario: Scenario, ds: Dataset, external: list[ExternalVariant], out_dir: Path, progress: bool
+) -> tuple[dict[str, EstimateTrack], dict[str, str]]:
+    """Each external command over the dataset folder (with images where it asks for them): trajectories by
+    name, and the errors of those that delivered none (the others go on)."""
+    tracks: dict[str, EstimateTrack] = {}
+    errors: dict[str, str] = {}
+    with_images: Path | None = None
+    for e in external:
+        dataset_dir = ds.root
+        if e.images:
+            if with_images is None:
+                with_images = _dataset_with_images(scenario, ds, out_dir / "external" / "dataset", progress)
+            dataset_dir = with_images
+        try:
+            tracks[e.name] = run_external(e, dataset_dir, out_dir / "external" / e.name)
+        except ExternalVariantError as err:
+            errors[e.name] = str(err)
+    return tracks, errors
+
+
+def _dataset_with_images(scenario: Scenario, ds: Dataset, dest: Path, progress: bool) -> Path:
+    """A copy of the dataset folder with its stereo PNGs (rendered as the VO variants see them)."""
+    from sim_world.render.dataset import write_frames
+
+    if dest.exists():
+        shutil.rmtree(dest)
+    shutil.copytree(ds.root, dest)
+    frames = frame_stream_from_truth(scenario.sim, ds.camera_times_s, ds.ground_truth, progress=progress)
+    write_frames(frames, dest / "mav0", scenario.sim.camera.rate_hz)
+    return dest
+
+
 def _initial_camera_pose_nav(ds: Dataset, est_cfg) -> np.ndarray:
     """True left-camera pose in nav at the first frame (vo_only starts there and is origin-aligned anyway)."""
     gt = ds.ground_truth
@@ -190,21 +205,15 @@ def _initial_camera_pose_nav(ds: Dataset, est_cfg) -> np.ndarray:
     return T_nb @ np.asarray(est_cfg.vo.T_bc)
 
 
-def _finish(out_dir: Path, doc: dict, wall_s: float, stage: dict[str, float], results, extra: dict) -> dict:
-    """Record the wall time, stage times, per-variant counters and ``extra`` in metrics.json (atomically)."""
-    doc = {**doc, **extra}
-    doc["wall_s"] = round(wall_s, 2)
-    doc["stages_s"] = {k: round(v, 2) for k, v in stage.items()}
-    for name, r in results.items():
-        doc["variants"][name]["counters"] = r.counters
-        # Thread CPU time: the variants share the interpreter (and the GIL) with the VO threads, so wall-clock
-        # per-sample figures include waiting; CPU time is the cost.
-        for key in ("cpu_us_per_imu_mean", "cpu_us_per_imu_median"):
-            cpu = r.timing.get(key)
-            doc["variants"][name]["timing"][f"ekf_{key}"] = round(cpu, 1) if cpu else None
-    write_metrics_json(out_dir / "metrics.json", doc)
-    write_report(out_dir / "report.md", doc, sorted((out_dir / "plots").glob("*.png")))
-    return doc
+def _timing(r: VariantResult) -> dict[str, float | None]:
+    """A variant's metrics.json timing block. Thread CPU time beside the wall-clock figures: the variants share
+    the interpreter (and the GIL) with the VO threads, so wall-clock per-sample figures include waiting; CPU
+    time is the cost."""
+    out = {k: r.timing.get(k) for k in ("ekf_us_per_imu_median", "vo_hz")}
+    for key in ("cpu_us_per_imu_mean", "cpu_us_per_imu_median"):
+        cpu = r.timing.get(key)
+        out[f"ekf_{key}"] = round(cpu, 1) if cpu else None
+    return out
 
 
 def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:
@@ -218,5 +227,8 @@ def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:
             )
     for g in doc["gates"]:
         lines.append("  " + format_gate(g))
-    lines.append("PASSED" if doc["passed"] else "FAILED: a gate did not pass")
+    for msg in (doc.get("variant_errors") or {}).values():
+        lines.append(f"  ERROR {msg}")
+    failed = "an external variant gave no result" if doc.get("variant_errors") else "a gate did not pass"
+    lines.append("PASSED" if doc["passed"] else f"FAILED: {failed}")
     return "\n".join(lines)
