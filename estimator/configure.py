@@ -1,7 +1,7 @@
 """The EKF's configuration for one dataset: the config's tuning plus the dataset's calibration.
 
 Shared by ``python -m estimator.run`` and the scenario runner, so that both run the same filter on the same
-folder. From the dataset (:mod:`euroc.calibration`), as a user of a real rig would:
+folder. From the dataset (:mod:`measurements.euroc.calibration`), as a user of a real rig would:
 
 - ``vo.T_bc``: the (rectified) left camera in body, ``cam0/sensor.yaml`` ``T_BS``;
 - ``gps.t_bg_m``: the antenna lever arm, ``gps0/sensor.yaml``;
@@ -22,10 +22,10 @@ from typing import Any
 import numpy as np
 
 from estimator.config import EkfConfig, load_ekf_config
-from euroc.calibration import KALIBR_KEYS, DatasetCalibration
-from euroc.dataset import Dataset
 from measurements import so3
 from measurements.config import ConfigError, merge
+from measurements.euroc.calibration import KALIBR_KEYS, DatasetCalibration
+from measurements.euroc.dataset import Dataset
 
 _TOL = 1e-6  # agreement of a stated calibration with the dataset's (m, and rotation-matrix entries)
 

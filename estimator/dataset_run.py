@@ -21,9 +21,9 @@ from estimator.odometry import FrameOdometry
 from estimator.pipeline import EstimatorResult, run_estimator
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
-from euroc.calibration import read_calibration
-from euroc.dataset import Dataset, read_dataset
 from measurements import Measurement, StereoFrame
+from measurements.euroc.calibration import read_calibration
+from measurements.euroc.dataset import Dataset, read_dataset
 from measurements.io import atomic_write_text
 from measurements.trajectory_files import write_covariance, write_tum
 
@@ -64,7 +64,7 @@ def run_on_dataset(
     root: str | Path, estimator_data: Mapping[str, Any] | None, vo: VoConfig, *, use_images: bool = True
 ) -> DatasetRun:
     """Configure and run the estimator on the dataset folder ``root``."""
-    from euroc.frames import iter_frames  # OpenCV only where images are read
+    from measurements.euroc.frames import iter_frames  # OpenCV only where images are read
 
     ds = read_dataset(root)
     config = configure(estimator_data, ds, read_calibration(root))

@@ -19,9 +19,9 @@ import yaml
 
 from estimator.dataset_run import run_on_dataset, write_run
 from estimator.vo.config import VoConfig
-from euroc.calibration import CalibrationError
-from euroc.dataset import DatasetError
 from measurements.config import ConfigError, load
+from measurements.euroc.calibration import CalibrationError
+from measurements.euroc.dataset import DatasetError
 
 CONFIG_KEYS = ("estimator", "vo")
 

@@ -25,7 +25,6 @@ from typing import Any
 import numpy as np
 import yaml
 
-from euroc.dataset import Dataset, DatasetError, read_dataset
 from evaluation.align import Alignment
 from evaluation.frames import NavTrack, evaluation_origin, ground_truth_in_nav
 from evaluation.gates import Gate, load_gates
@@ -34,6 +33,7 @@ from evaluation.metrics_json import read_metrics_json
 from evaluation.pipeline import DEFAULT_ALIGNMENT, evaluate_run
 from evaluation.trajectory_io import GROUND_TRUTH_NAME, TrajectoryFileError, read_run, write_estimate
 from measurements import EstimateTrack, so3
+from measurements.euroc.dataset import Dataset, DatasetError, read_dataset
 from measurements.trajectory_files import read_covariance, read_tum_poses
 
 FORMATS = ("tum", "euroc")

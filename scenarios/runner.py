@@ -17,13 +17,13 @@ import numpy as np
 
 from estimator.config import EkfConfig
 from estimator.configure import configure
-from euroc.calibration import read_calibration
-from euroc.dataset import Dataset, read_dataset
 from evaluation.frames import evaluation_origin, gps_fixes_in_nav, ground_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
 from evaluation.pipeline import evaluate_run
 from measurements import EstimateTrack, so3
+from measurements.euroc.calibration import read_calibration
+from measurements.euroc.dataset import Dataset, read_dataset
 from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut

@@ -20,8 +20,8 @@ from estimator.pipeline import EstimatorResult
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
 from estimator.vo.vo_only import gyro_prior, run_vo_only
-from euroc.dataset import Dataset
 from measurements import EstimateTrack, ImuSample, RelativePose, StereoFrame
+from measurements.euroc.dataset import Dataset
 
 FRAME_VARIANTS = ("ekf", "ekf_stereo_vo", "vo_only")
 

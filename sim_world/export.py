@@ -1,7 +1,7 @@
 """``python -m sim_world.export NAME_OR_FILE --out DIR [--images] [--seed N]``: a scenario's dataset folder.
 
-The EuRoC-layout folder of DESIGN.md §3 (``euroc.dataset``); ``--frames N`` keeps the first N stereo frames
-only, ``--format rosbag1|rosbag2`` writes the same streams as a ROS bag instead (``euroc.rosbag``).
+The EuRoC-layout folder of DESIGN.md §3 (``measurements.euroc.dataset``); ``--frames N`` keeps the first N stereo frames
+only, ``--format rosbag1|rosbag2`` writes the same streams as a ROS bag instead (``measurements.euroc.rosbag``).
 Datasets are cached by a hash of everything that made them (resolved scenario, seed, simulator source):
 :func:`ensure_dataset` returns the cached folder when its stamp matches, else simulates and writes it (into
 a temporary folder, renamed).
@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from euroc import dataset
 from measurements import GroundTruthTrack, StereoFrame
 from measurements.config import ConfigError, to_dict
+from measurements.euroc import dataset
 from measurements.io import atomic_write_text
 from sim_world.render.calibration import calibration_yaml
 from sim_world.render.poses import poses_at
@@ -161,8 +161,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int | None, progress: bool) -> Path | None:
-    """The EuRoC folder in a temporary folder beside ``out``, then as a bag (``euroc.rosbag``)."""
-    from euroc.rosbag import bag_path, write_bag
+    """The EuRoC folder in a temporary folder beside ``out``, then as a bag (``measurements.euroc.rosbag``)."""
+    from measurements.euroc.rosbag import bag_path, write_bag
 
     path = bag_path(out, sim.spec.name, fmt)  # type: ignore[arg-type]
     if path.exists():

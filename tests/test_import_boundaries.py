@@ -11,9 +11,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # package -> top-level modules it must never import
 FORBIDDEN = {
-    "measurements": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun", "cv2", "scipy"},
-    # the dataset boundary (DESIGN.md §3's folder): read by estimator and evaluation, written by sim_world
-    "euroc": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun"},
+    "measurements": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun", "scipy"},
+    # the dataset boundary (DESIGN.md §3's folder), inside the shared leaf package: read by estimator and
+    # evaluation, written by sim_world; it may use yaml, cv2 (images) and rosbags, but no other project package
+    "measurements/euroc": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun"},
     "estimator": {"sim_world", "mujoco", "rerun", "evaluation", "scenarios"},
     "evaluation": {"sim_world", "estimator", "scenarios", "mujoco"},
     "sim_world": {"estimator", "evaluation", "scenarios", "rerun"},
@@ -49,6 +50,8 @@ def test_package_respects_boundaries(package: str) -> None:
 
 
 def test_measurements_imports_only_numpy() -> None:
+    """The records, SO(3) and I/O helpers: numpy and the stdlib (the dataset folder's reader, measurements/euroc/, is
+    the one part that also reads YAML and images)."""
     allowed = {
         "numpy",
         "measurements",
@@ -64,12 +67,14 @@ def test_measurements_imports_only_numpy() -> None:
         "pathlib",
     }
     for path in _modules("measurements"):
+        if "euroc" in path.relative_to(ROOT / "measurements").parts:
+            continue
         extra = _imports(path) - allowed
         assert not extra, f"{path.name} imports {sorted(extra)}"
 
 
 def test_rerun_only_in_visualization() -> None:
-    for package in ("measurements", "euroc", "sim_world", "estimator", "scenarios", "evaluation"):
+    for package in ("measurements", "sim_world", "estimator", "scenarios", "evaluation"):
         for path in _modules(package):
             rel = path.relative_to(ROOT).as_posix()
             if rel not in RERUN_ALLOWED:

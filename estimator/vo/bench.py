@@ -19,8 +19,8 @@ from estimator.vo.config import VoConfig
 from estimator.vo.odometry import STAGES, LongRangeStereoVO
 from estimator.vo.synthetic import make_sequence
 from estimator.vo.vo_only import run_vo_only
-from euroc.frames import iter_frames
 from measurements import StereoFrame
+from measurements.euroc.frames import iter_frames
 
 
 def time_frames(frames: list[StereoFrame], config: VoConfig) -> dict:

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from estimator.configure import configure
-from euroc.calibration import KalibrImuNoise, read_calibration
-from euroc.dataset import read_dataset
 from measurements.config import ConfigError
+from measurements.euroc.calibration import KalibrImuNoise, read_calibration
+from measurements.euroc.dataset import read_dataset
 
 
 def test_imu_noise_is_kalibr_times_inflation_and_a_stated_density_wins(euroc_sequence) -> None:

@@ -11,8 +11,8 @@ import numpy as np
 from estimator.dataset_run import run_on_dataset
 from estimator.run import main
 from estimator.vo.config import VoConfig
-from euroc.dataset import read_dataset
-from euroc.frames import iter_frames
+from measurements.euroc.dataset import read_dataset
+from measurements.euroc.frames import iter_frames
 from scenarios import run as scenario_cli
 from scenarios.spec import TUNING_FILE, load_scenario
 from scenarios.variants import run_ekf_variant

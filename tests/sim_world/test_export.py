@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from euroc.dataset import read_dataset
+from measurements.euroc.dataset import read_dataset
 from sim_world.export import ensure_dataset, main
 from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from euroc import dataset
 from measurements import BaroSample, GpsFix, GroundTruthTrack, ImuSample, RelativePose, so3
+from measurements.euroc import dataset
 
 
 def _records(n: int = 50):

@@ -9,7 +9,7 @@ import yaml
 
 from estimator.vo import bench
 from estimator.vo.synthetic import SyntheticSequence
-from euroc.frames import iter_frames, read_calibration
+from measurements.euroc.frames import iter_frames, read_calibration
 
 
 def _write(root: Path, seq: SyntheticSequence, n: int, with_baseline: bool = True) -> None:

@@ -1,7 +1,7 @@
 """Stereo frames of an EuRoC-layout dataset folder (DESIGN.md §3), rectified where the pair is raw.
 
 ``DIR/mav0/cam0/data.csv`` lists timestamps [ns] and file names, images in ``cam0/data`` and ``cam1/data``;
-the calibration comes from the cameras' ``sensor.yaml`` (:mod:`euroc.calibration`). Images of a real EuRoC
+the calibration comes from the cameras' ``sensor.yaml`` (:mod:`measurements.euroc.calibration`). Images of a real EuRoC
 pair are undistorted and rectified on reading (``cv2.remap``); ours are already rectified and pass as read.
 """
 
@@ -12,8 +12,8 @@ from pathlib import Path
 
 import cv2
 
-from euroc.calibration import read_stereo
 from measurements import StereoCalibration, StereoFrame
+from measurements.euroc.calibration import read_stereo
 
 
 def read_calibration(dataset_dir: Path) -> StereoCalibration:
@@ -40,4 +40,4 @@ def iter_frames(dataset_dir: Path, limit: int | None = None) -> Iterator[StereoF
         if rect is not None:
             left = cv2.remap(left, *rect.map_left, cv2.INTER_LINEAR)
             right = cv2.remap(right, *rect.map_right, cv2.INTER_LINEAR)
-        yield StereoFrame(t_s=int(stamp) / 1e9, left=left, right=right, calib=calib)  # as euroc.dataset reads times
+        yield StereoFrame(t_s=int(stamp) / 1e9, left=left, right=right, calib=calib)  # as dataset.py reads times

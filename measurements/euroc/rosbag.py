@@ -27,9 +27,9 @@ from typing import Any, Literal
 
 import numpy as np
 
-from euroc.calibration import load_yaml, read_stereo
-from euroc.dataset import Dataset, read_dataset
 from measurements import so3
+from measurements.euroc.calibration import load_yaml, read_stereo
+from measurements.euroc.dataset import Dataset, read_dataset
 
 BagFormat = Literal["rosbag1", "rosbag2"]
 TOPICS = {
