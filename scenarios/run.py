@@ -81,20 +81,21 @@ def _main(argv: list[str] | None) -> int:
         return EXIT_USAGE
     try:
         scenario = load_scenario(args.scenario, seed=args.seed)
-        variants = scenario.variants
+        variants = None  # every variant of the scenario, external ones included
         if args.variants:
             variants = tuple(v.strip() for v in args.variants.split(",") if v.strip())
-            bad = [v for v in variants if v not in VARIANTS]
+            allowed = (*VARIANTS, *(e.name for e in scenario.external))
+            bad = [v for v in variants if v not in allowed]
             if bad or not variants:
-                raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(VARIANTS)}")
+                raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(allowed)}")
         if args.out is not None and args.out.exists() and not args.out.is_dir():
             raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE
 
+    from measurements.euroc.dataset import DatasetError
     from scenarios.runner import RunOptions, run_scenario
-    from sim_world.dataset import DatasetError
     from sim_world.render.gl import GLUnavailableError
 
     try:

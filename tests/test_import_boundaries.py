@@ -11,7 +11,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # package -> top-level modules it must never import
 FORBIDDEN = {
-    "measurements": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun", "cv2", "scipy"},
+    "measurements": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun", "scipy"},
+    # the dataset boundary (DESIGN.md §3's folder), inside the shared leaf package: read by estimator and
+    # evaluation, written by sim_world; it may use yaml, cv2 (images) and rosbags, but no other project package
+    "measurements/euroc": {"sim_world", "estimator", "scenarios", "evaluation", "mujoco", "rerun"},
     "estimator": {"sim_world", "mujoco", "rerun", "evaluation", "scenarios"},
     "evaluation": {"sim_world", "estimator", "scenarios", "mujoco"},
     "sim_world": {"estimator", "evaluation", "scenarios", "rerun"},
@@ -47,6 +50,8 @@ def test_package_respects_boundaries(package: str) -> None:
 
 
 def test_measurements_imports_only_numpy() -> None:
+    """The records, SO(3) and I/O helpers: numpy and the stdlib (the dataset folder's reader, measurements/euroc/, is
+    the one part that also reads YAML and images)."""
     allowed = {
         "numpy",
         "measurements",
@@ -67,6 +72,8 @@ def test_measurements_imports_only_numpy() -> None:
         "traceback",
     }
     for path in _modules("measurements"):
+        if "euroc" in path.relative_to(ROOT / "measurements").parts:
+            continue
         extra = _imports(path) - allowed
         assert not extra, f"{path.name} imports {sorted(extra)}"
 

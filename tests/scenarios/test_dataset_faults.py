@@ -1,5 +1,5 @@
 """The fault catalogue on a dataset folder, through the reader a user's dataset goes through
-(``sim_world.dataset.read_dataset``) and the EKF: NaN, duplicate and out-of-order rows, an IMU gap, a file
+(``measurements.euroc.dataset.read_dataset``) and the EKF: NaN, duplicate and out-of-order rows, an IMU gap, a file
 cut short, a missing sensor folder. Bad rows are rejected and counted, never a crash; broken files are a
 one-line ``DatasetError`` naming file and line."""
 
@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from evaluation.frames import ground_truth_in_nav
-from scenarios.runner import configure_estimator, evaluation_origin
+from evaluation.frames import evaluation_origin, ground_truth_in_nav
+from measurements.euroc.dataset import DatasetError, read_dataset
+from scenarios.runner import configure_estimator
 from scenarios.spec import scenario_from_dict
 from scenarios.variants import run_ekf_variant
-from sim_world.dataset import DatasetError, read_dataset
 from sim_world.export import ensure_dataset
 
 SEGMENTS = [
@@ -72,7 +72,7 @@ def _run(sc, root: Path):
     ds = read_dataset(root)
     cfg = configure_estimator(sc, ds)
     r = run_ekf_variant("ekf_no_vo", ds, cfg, sc.vo, None)
-    origin, _ = evaluation_origin(ds, r.nav_origin, cfg)
+    origin, _ = evaluation_origin(ds.gps, ds.ground_truth, r.nav_origin, cfg.gps.t_bg_m)
     gt = ground_truth_in_nav(ds.ground_truth, origin)
     i = np.searchsorted(gt.t_s, r.track.t_s).clip(0, gt.t_s.size - 1)
     err = r.track.p_nb_m - gt.p_nb_m[i]
@@ -172,8 +172,15 @@ def test_a_bad_cell_is_an_error_naming_file_and_line(folder) -> None:
         read_dataset(folder)  # read before baro0
 
 
-@pytest.mark.parametrize("sensor", ["imu0", "gps0", "baro0", "state_groundtruth_estimate0"])
-def test_a_missing_sensor_folder_is_a_one_line_error(folder, sensor) -> None:
-    shutil.rmtree(folder / "mav0" / sensor)
-    with pytest.raises(DatasetError, match=rf"{sensor}/data.csv: missing$"):
+def test_a_missing_imu_folder_is_a_one_line_error(folder) -> None:
+    shutil.rmtree(folder / "mav0" / "imu0")
+    with pytest.raises(DatasetError, match=r"imu0/data.csv: missing$"):
         read_dataset(folder)
+
+
+def test_missing_optional_sensor_folders_read_as_no_records(folder) -> None:
+    """gps0, baro0 and ground truth are optional (a real EuRoC sequence has none of the first two)."""
+    for sensor in ("gps0", "baro0", "state_groundtruth_estimate0"):
+        shutil.rmtree(folder / "mav0" / sensor)
+    ds = read_dataset(folder)
+    assert ds.gps == [] and ds.baro == [] and ds.ground_truth is None and len(ds.imu) > 0
