@@ -97,7 +97,8 @@ def evaluation_origin(
     take-off, Fig. 13), scores are taken relative to the true take-off position; the first fix's error is
     reported beside them (NED, metres). ``t_bg_m``: the antenna in body FRD.
     """
-    fix = min(fixes, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
+    finite = (f for f in fixes if np.isfinite(f.lat_deg) and np.isfinite(f.lon_deg))  # a NaN row places nothing
+    fix = min(finite, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
     i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
     p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(t_bg_m, dtype=float)
     lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)

@@ -23,7 +23,8 @@ from evaluation.metrics import make_windows
 from evaluation.pipeline import evaluate_run
 from measurements import EstimateTrack, so3
 from measurements.euroc.calibration import read_calibration
-from measurements.euroc.dataset import Dataset, read_dataset
+from measurements.euroc.dataset import Dataset, DatasetError, read_dataset
+from measurements.paths import check_name, inside
 from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
@@ -51,8 +52,14 @@ class RunResult:
     summary: str
 
 
+RUNS_ROOT = Path("runs")
+
+
 def default_out_dir(name: str) -> Path:
-    return Path("runs") / name / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    """``runs/<name>/<utc time>/``, checked to lie inside ``runs/`` (the name is a safe slug)."""
+    out = RUNS_ROOT / check_name(name) / datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    inside(RUNS_ROOT, out)
+    return out
 
 
 def configure_estimator(scenario: Scenario, ds: Dataset) -> EkfConfig:
@@ -63,9 +70,21 @@ def configure_estimator(scenario: Scenario, ds: Dataset) -> EkfConfig:
 
 
 def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
+    """One run into ``options.out_dir``; a run folder this call created is removed again if the run does not
+    finish (an error, Ctrl-C), so that no half run folder is left."""
+    out_dir = Path(options.out_dir) if options.out_dir else default_out_dir(scenario.name)
+    existed = out_dir.exists()
+    try:
+        return _run(scenario, options, out_dir)
+    except BaseException:
+        if not existed and out_dir.is_dir():
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise
+
+
+def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     wall0 = time.perf_counter()
     variants = options.variants or scenario.variants
-    out_dir = Path(options.out_dir) if options.out_dir else default_out_dir(scenario.name)
     stage: dict[str, float] = {}
 
     root, _ = ensure_dataset(scenario.sim, options.cache_root, use_cache=options.use_cache, progress=options.progress)
@@ -84,9 +103,9 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
 
     nav_origin = next((r.nav_origin for r in results.values() if r.nav_origin is not None), None)
     if nav_origin is None:  # no EKF variant ran (vo_only alone): the EKF's origin would be the first fix
-        if not ds.gps:
-            raise RuntimeError(f"{root}: the dataset has no GPS fix to put the nav origin at")
-        nav_origin = (ds.gps[0].lat_deg, ds.gps[0].lon_deg, ds.gps[0].height_m)
+        if not (fixes := _finite_fixes(ds)):
+            raise DatasetError(f"{root}: the dataset has no GPS fix to put the nav origin at")
+        nav_origin = (fixes[0].lat_deg, fixes[0].lon_deg, fixes[0].height_m)
     eval_origin, origin_error_m = evaluation_origin(ds.gps, ds.ground_truth, nav_origin, est_cfg.gps.t_bg_m)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
     duration = float(ds.ground_truth.t_s[-1])
@@ -119,6 +138,11 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         variant_errors=ext_errors,
     )
     return RunResult(out_dir, doc, bool(doc["passed"]), _summary(out_dir, doc, stage))
+
+
+def _finite_fixes(ds: Dataset) -> list:
+    """The GPS fixes with a finite position (a NaN row is the estimator's to reject; it places no origin)."""
+    return [f for f in ds.gps if np.isfinite([f.lat_deg, f.lon_deg, f.height_m]).all()]
 
 
 def _run_variants(
@@ -225,6 +249,9 @@ def _summary(out_dir: Path, doc: dict, stage: dict[str, float]) -> str:
                 f"  {name:<14} {wname:<12} RMSE x {r['x']:8.3f}  y {r['y']:8.3f}  z {r['z']:7.3f} m   "
                 f"NEES {w['nees_pos_mean'] if w['nees_pos_mean'] is not None else float('nan'):7.2f}"
             )
+    for name, v in doc["variants"].items():
+        if n_long := (v.get("counters") or {}).get("imu_gap_long"):
+            lines.append(f"  WARNING {name}: {n_long} IMU gap(s) over imu.max_gap_s bridged blind (imu_gap_long)")
     for g in doc["gates"]:
         lines.append("  " + format_gate(g))
     for msg in (doc.get("variant_errors") or {}).values():

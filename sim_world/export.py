@@ -3,13 +3,15 @@
 The EuRoC-layout folder of DESIGN.md §3 (``measurements.euroc.dataset``); ``--frames N`` keeps the first N stereo frames
 only, ``--format rosbag1|rosbag2`` writes the same streams as a ROS bag instead (``measurements.euroc.rosbag``).
 Datasets are cached by a hash of everything that made them (resolved scenario, seed, simulator source):
-:func:`ensure_dataset` returns the cached folder when its stamp matches, else simulates and writes it (into
-a temporary folder, renamed).
+:func:`ensure_dataset` returns the cached folder when its stamp matches and its files match their manifest
+(``sim_world.manifest``), else simulates and writes it (into a temporary folder, renamed). Exit codes as
+``scenarios.run`` (no 1).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import tempfile
@@ -21,9 +23,12 @@ import numpy as np
 import yaml
 
 from measurements import GroundTruthTrack, StereoFrame
+from measurements.cli import EXIT_OK, EXIT_USAGE, exit_with, guarded
 from measurements.config import ConfigError, to_dict
 from measurements.euroc import dataset
 from measurements.io import atomic_write_text
+from measurements.paths import folder_mode, inside
+from sim_world.manifest import manifest_problem, write_manifest
 from sim_world.render.calibration import calibration_yaml
 from sim_world.render.poses import poses_at
 from sim_world.simulate import Simulation, simulate
@@ -102,16 +107,21 @@ def ensure_dataset(
     """The dataset folder for ``spec`` from the cache, or simulated now (then the Simulation is returned too)."""
     key = spec.content_hash()
     root = Path(cache_root) / f"{spec.name}-{key}"
+    inside(cache_root, root)  # the name is a safe slug (sim_world.spec); this is the second lock
     if use_cache and (root / STAMP).is_file() and (root / STAMP).read_text().strip() == key:
-        return root, None
+        if (problem := manifest_problem(root)) is None:
+            return root, None
+        print(f"dataset cache: {root}: {problem}; simulating it again", file=sys.stderr)
     sim = simulate(spec, progress=progress)
     root.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{root.name}.", dir=root.parent))
     try:
+        os.chmod(tmp, folder_mode())  # mkdtemp makes 0700; readable by the group as a run folder is
         write_dataset(sim, tmp)
+        write_manifest(tmp)
         atomic_write_text(tmp / STAMP, key + "\n")
         if root.exists():
-            shutil.rmtree(root)
+            shutil.rmtree(inside(cache_root, root))
         tmp.rename(root)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -119,8 +129,15 @@ def ensure_dataset(
     return root, sim
 
 
+PROG = "python -m sim_world.export"
+
+
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sim_world.export", description=__doc__.split("\n")[0])
+    return guarded(lambda: _main(argv), PROG)
+
+
+def _main(argv: list[str] | None) -> int:
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("scenario", help="scenario name (scenarios/<name>.yaml) or path to a scenario file")
     p.add_argument("--out", type=Path, required=True, help="dataset folder to write")
     p.add_argument("--images", action="store_true", help="also render and write cam0/cam1 PNG images")
@@ -136,20 +153,26 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     try:
         spec = load_sim_spec(read_scenario_file(find_scenario(args.scenario)), seed=args.seed)
+        if args.out.exists() and not args.out.is_dir():
+            raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     if args.frames is not None and args.frames < 1:
         print("error: --frames: expected a positive number", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     sim = simulate(spec, progress=not args.no_progress)
+    created = not args.out.exists()
     args.out.mkdir(parents=True, exist_ok=True)
-    if args.format == "euroc":
-        write_dataset(sim, args.out, images=args.images, progress=not args.no_progress, max_frames=args.frames)
-    else:
-        bag = _write_bag(sim, args.out, args.format, args.images, args.frames, not args.no_progress)
-        if bag is None:
-            return 2
+    try:
+        if args.format == "euroc":
+            write_dataset(sim, args.out, images=args.images, progress=not args.no_progress, max_frames=args.frames)
+        elif _write_bag(sim, args.out, args.format, args.images, args.frames, not args.no_progress) is None:
+            return EXIT_USAGE
+    except BaseException:  # Ctrl-C or an error: no half dataset folder (one that was there is left alone)
+        if created:
+            shutil.rmtree(args.out, ignore_errors=True)
+        raise
     n = sim.sensors
     print(
         f"wrote {args.out}: {len(n.imu.t_s)} IMU, {len(n.gps)} GPS, {len(n.baro)} baro, {len(sim.camera_times_s)}"
@@ -157,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         f" tracking RMSE {sim.flight.tracking.position_rmse_m:.3f} m;"
         f" flight {sim.timing_s['flight_s']:.1f} s, sensors {sim.timing_s['sensors_s']:.1f} s"
     )
-    return 0
+    return EXIT_OK
 
 
 def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int | None, progress: bool) -> Path | None:
@@ -179,4 +202,4 @@ def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int |
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_with(main())

@@ -65,6 +65,11 @@ def test_measurements_imports_only_numpy() -> None:
         "contextlib",
         "collections",
         "pathlib",
+        "re",  # measurements/paths.py: the safe-name pattern
+        "sys",  # measurements/cli.py: stderr, and the one line instead of a traceback
+        "atexit",
+        "time",
+        "traceback",
     }
     for path in _modules("measurements"):
         if "euroc" in path.relative_to(ROOT / "measurements").parts:
