@@ -4,6 +4,7 @@ The nav frame of the paper (Sec. 4) is a local NED tangent plane at the first GP
 in the world ENU tangent plane at the take-off point. Positions go through geodetic coordinates (pymap3d,
 WGS84), so the few-km offset between the two tangent planes is handled exactly; orientations and
 velocities are rotated by ``R_n_w`` = (ENU at the take-off origin) -> (NED at the nav origin).
+:func:`paper_truth_in_nav` builds the paper's own truth (GPS and barometer) for scoring beside the true one.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pymap3d
 
-from measurements import GpsFix, GroundTruthTrack
+from measurements import BaroSample, GpsFix, GroundTruthTrack, atmosphere
 
 
 @dataclass(frozen=True, slots=True)
@@ -84,3 +85,38 @@ def gps_fixes_in_nav(fixes: Sequence[GpsFix], nav_origin: tuple[float, float, fl
     lat, lon, h = (np.array([getattr(f, k) for f in fixes]) for k in ("lat_deg", "lon_deg", "height_m"))
     n, e, d = pymap3d.geodetic2ned(lat, lon, h, *nav_origin)
     return np.array([f.t_s for f in fixes]), np.column_stack([n, e, d])
+
+
+def paper_truth_in_nav(
+    fixes: Sequence[GpsFix],
+    baro: Sequence[BaroSample],
+    gt: NavTrack,
+    nav_origin: tuple[float, float, float],
+    t_bg_m: Sequence[float],
+    rest_speed_m_s: float = 0.2,
+) -> NavTrack:
+    """The paper's ground truth (Fig. 13 caption: GPS and barometer minus their values at take-off) at the
+    times of ``gt``, for the body (IMU) origin, in the nav frame with origin ``nav_origin`` (the first fix).
+
+    x, y: the receiver's fixes (every one, those withheld in outages included) minus the first fix,
+    interpolated linearly to the times of ``gt``; z: minus the barometer's ISA height above its mean while
+    at rest (the samples before the true speed first exceeds ``rest_speed_m_s``; the first sample if none).
+    The antenna lever arm is removed with the true attitude: p_b = p_g - R_nb t_bg (Eq. 39). Orientation
+    is the true one (the paper's truth has none; only positions are scored against it).
+    """
+    if len(fixes) < 2 or not baro:
+        raise ValueError("paper truth: needs at least two GPS reference fixes and one barometer sample")
+    t_g, p_g = gps_fixes_in_nav(fixes, nav_origin)
+    t_b = np.array([s.t_s for s in baro])
+    h_b = np.asarray(atmosphere.height_m_from_pressure_pa(np.array([s.pressure_pa for s in baro])), float)
+    t = gt.t_s
+    speed = np.linalg.norm(gt.v_n_m_s, axis=1) if gt.v_n_m_s is not None else np.zeros(t.size)
+    moving = np.flatnonzero(speed > rest_speed_m_s)
+    t_move = t[moving[0]] if moving.size else t[-1]
+    at_rest = t_b < t_move
+    h_rest = float(np.mean(h_b[at_rest])) if np.any(at_rest) else float(h_b[0])
+    p_ant = np.column_stack(
+        [np.interp(t, t_g, p_g[:, 0]), np.interp(t, t_g, p_g[:, 1]), -(np.interp(t, t_b, h_b) - h_rest)]
+    )
+    p_b = p_ant - np.einsum("nij,j->ni", gt.R_nb, np.asarray(t_bg_m, float))
+    return NavTrack(t_s=t, p_nb_m=p_b, R_nb=gt.R_nb, v_n_m_s=None)

@@ -6,6 +6,11 @@ or the ratio of that number to the same number of another variant (``ratio_to``)
 Example, "ekf_no_vo horizontally at least 5x worse than ekf in the outage"::
 
     Gate("ekf_no_vo", "gps_outage", "rmse_horizontal_m", 5.0, comparison="min", ratio_to="ekf")
+
+``truth`` names what the metric is taken against: ``true`` (the simulator's truth, the default) or
+``paper`` (the paper's GPS + barometer truth, the window's ``truth.paper`` block). ``stat`` is how a
+campaign reduces the gate's per-seed values to one (``median``, ``mean``, ``min``, ``max``, ``p90``, ...);
+a single run has one value per gate, which every statistic leaves as it is.
 """
 
 from __future__ import annotations
@@ -15,7 +20,10 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from evaluation.metrics import TRUTHS, window_for_truth
 from measurements.config import ConfigError, load
+
+STATS = ("median", "mean", "min", "max", "p10", "p25", "p75", "p90", "p95")
 
 
 class GateError(ValueError):
@@ -30,22 +38,35 @@ class Gate:
     threshold: float
     comparison: Literal["max", "min"] = field(default="max", metadata={"choices": ("max", "min")})
     ratio_to: str | None = None  # value = metric(variant) / metric(ratio_to)
+    truth: str = field(default="true", metadata={"choices": TRUTHS})
+    stat: str = field(default="median", metadata={"choices": STATS})  # across a campaign's seeds
 
 
 def load_gates(data: Any, path: str = "gates") -> list[Gate]:
     """Gates from a YAML list of mappings; errors name the entry (``gates[2].comparison: ...``)."""
     if not isinstance(data, list):
         raise ConfigError(f"{path}: expected a list of gates, got {type(data).__name__}")
-    return [load(Gate, g, f"{path}[{i}]") for i, g in enumerate(data)]
+    return [load(Gate, _yaml_truth(g), f"{path}[{i}]") for i, g in enumerate(data)]
 
 
-def _lookup(variants: Mapping[str, Mapping], variant: str, window: str, metric: str) -> float | None:
+def _yaml_truth(g: Any) -> Any:
+    """YAML reads ``truth: true`` as a boolean: take it as the name ``"true"``."""
+    if isinstance(g, Mapping) and g.get("truth") is True:
+        return {**g, "truth": "true"}
+    return g
+
+
+def _lookup(
+    variants: Mapping[str, Mapping], variant: str, window: str, metric: str, truth: str = "true"
+) -> float | None:
     if variant not in variants:
         raise GateError(f"gate variant {variant!r}: not in this run; variants: {', '.join(sorted(variants))}")
     windows = variants[variant].get("windows", {})
     if window not in windows:
         raise GateError(f"gate window {window!r}: not scored for {variant}; windows: {', '.join(sorted(windows))}")
-    node: Any = windows[window]
+    node: Any = window_for_truth(windows[window], truth)
+    if node is None:
+        raise GateError(f"gate truth {truth!r}: {variant}/{window} was not scored against it (no GPS reference)")
     for i, key in enumerate(metric.split(".")):
         if not isinstance(node, Mapping) or key not in node:
             here = ".".join(metric.split(".")[:i]) or "<window>"
@@ -61,9 +82,9 @@ def _lookup(variants: Mapping[str, Mapping], variant: str, window: str, metric: 
 
 def evaluate_gate(variants: Mapping[str, Mapping], gate: Gate) -> dict:
     """One gate's result: variant, window, metric, value, threshold, passed (+ comparison, ratio_to, message)."""
-    value = _lookup(variants, gate.variant, gate.window, gate.metric)
+    value = _lookup(variants, gate.variant, gate.window, gate.metric, gate.truth)
     if gate.ratio_to is not None and value is not None:
-        other = _lookup(variants, gate.ratio_to, gate.window, gate.metric)
+        other = _lookup(variants, gate.ratio_to, gate.window, gate.metric, gate.truth)
         value = None if other is None or other == 0.0 else value / other
     available = value is not None and math.isfinite(value)
     passed = available and (value <= gate.threshold if gate.comparison == "max" else value >= gate.threshold)
@@ -75,6 +96,7 @@ def evaluate_gate(variants: Mapping[str, Mapping], gate: Gate) -> dict:
         "threshold": gate.threshold,
         "passed": bool(passed),
         "comparison": gate.comparison,
+        "truth": gate.truth,
     }
     if gate.ratio_to is not None:
         result["ratio_to"] = gate.ratio_to
@@ -90,6 +112,10 @@ def check_gates(variants: Mapping[str, Mapping], gates: Iterable[Gate]) -> list[
 def format_gate(result: Mapping) -> str:
     """``PASS ekf/gps_outage rmse_m.x = 3.1 <= 3.6`` or ``FAIL ... = 4.2, needs <= 3.6``."""
     quantity = result["metric"] + (f" / {result['ratio_to']}" if result.get("ratio_to") else "")
+    if result.get("truth", "true") != "true":
+        quantity += f" [{result['truth']} truth]"
+    if result.get("stat"):
+        quantity = f"{result['stat']}({quantity})"
     op = "<=" if result.get("comparison", "max") == "max" else ">="
     value = "n/a (not available)" if result["value"] is None else f"{result['value']:.4g}"
     where = f"{result['variant']}/{result['window']} {quantity} = {value}"

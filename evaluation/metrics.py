@@ -18,6 +18,8 @@ from evaluation.frames import NavTrack
 from measurements import EstimateTrack, UpdateRecord
 
 AXES = ("x", "y", "z")
+TRUTHS = ("true", "paper")  # what a window is scored against: the simulator's truth, or the paper's (GPS + baro)
+PAPER_TRUTH_KEYS = ("rmse_m", "ate_rmse_m", "rmse_horizontal_m", "max_error_m", "nees_pos_mean", "within_3sigma")
 DEFAULT_SEGMENT_FRACTIONS = (0.1, 0.2, 0.3, 0.4, 0.5)
 FULL_WINDOW = "full"
 
@@ -240,3 +242,23 @@ def score(
         name: window_metrics(a, t0, t1, updates, segment_lengths_m=segment_lengths_m)
         for name, (t0, t1) in windows.items()
     }
+
+
+def score_paper_truth(
+    est: EstimateTrack,
+    paper_gt: NavTrack,
+    windows: dict[str, tuple[float, float]],
+    alignment: Alignment = "none",
+) -> dict[str, dict]:
+    """Per window, the accuracy keys (``PAPER_TRUTH_KEYS``, ``n_samples``) against the paper's truth
+    (:func:`evaluation.frames.paper_truth_in_nav`); no RPE (that measures drift, the same under both truths)."""
+    scored = score(est, paper_gt, windows, alignment, None, segment_lengths_m=())
+    return {name: {k: w[k] for k in (*PAPER_TRUTH_KEYS, "n_samples")} for name, w in scored.items()}
+
+
+def window_for_truth(window: dict, truth: str) -> dict | None:
+    """The metrics of a window dict against ``truth``: the window itself for ``true``, its
+    ``truth.paper`` block for ``paper`` (None when the run has no paper truth)."""
+    if truth == "true":
+        return window
+    return window.get("truth", {}).get(truth)

@@ -1,4 +1,8 @@
-"""``metrics.json`` of a run folder, exactly the schema of DESIGN.md §3 (CI and users' scripts read it)."""
+"""``metrics.json`` of a run folder, exactly the schema of DESIGN.md §3 (CI and users' scripts read it).
+
+Beyond it (added, nothing renamed): ``windows.<w>.truth.paper`` holds the window's accuracy against the
+paper's truth (GPS and barometer relative to take-off); the window's own keys stay the true truth's.
+"""
 
 from __future__ import annotations
 
@@ -60,6 +64,9 @@ def validate(doc: Mapping) -> None:
             _require(w, WINDOW_KEYS, where)
             _require(w["rmse_m"], AXIS_KEYS, f"{where}.rmse_m")
             _require(w["within_3sigma"], AXIS_KEYS, f"{where}.within_3sigma")
+            for truth, block in w.get("truth", {}).items():  # other truths (``paper``): the accuracy keys
+                _require(block, ("rmse_m", "ate_rmse_m"), f"{where}.truth.{truth}")
+                _require(block["rmse_m"], AXIS_KEYS, f"{where}.truth.{truth}.rmse_m")
     for i, g in enumerate(doc["gates"]):
         _require(g, GATE_KEYS, f"gates[{i}]")
 

@@ -15,11 +15,11 @@ import numpy as np
 from evaluation.align import Alignment
 from evaluation.frames import NavTrack
 from evaluation.gates import Gate, check_gates, load_gates
-from evaluation.metrics import score
+from evaluation.metrics import score, score_paper_truth
 from evaluation.metrics_json import build_metrics, read_metrics_json, variant_entry, write_metrics_json
 from evaluation.plots import write_plots
 from evaluation.report import write_report
-from evaluation.trajectory_io import read_run, write_estimate, write_ground_truth
+from evaluation.trajectory_io import read_paper_truth, read_run, write_estimate, write_ground_truth, write_paper_truth
 from evaluation.visualization import write_rrd
 from measurements import EstimateTrack, RelativePose, StereoFrame, UpdateRecord
 
@@ -45,12 +45,15 @@ def evaluate_run(
     frames: Iterable[StereoFrame] | None = None,
     vo_info: Iterable[RelativePose] | None = None,
     features_px: Mapping[float, np.ndarray] | None = None,
+    paper_gt: NavTrack | None = None,
 ) -> dict:
     """Score every variant per window, check gates, write the run folder; returns the metrics.json document.
 
     ``timing[variant]`` holds ``ekf_us_per_imu_median`` and ``vo_hz`` (missing: null). ``alignments``
     defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav frame).
     ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
+    ``paper_gt``: the paper's truth (:func:`evaluation.frames.paper_truth_in_nav`); when given, every window
+    also gets ``truth.paper`` (the accuracy keys against it) and ``paper_truth.tum`` is written.
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
     """
     out_dir = Path(out_dir)
@@ -61,6 +64,8 @@ def evaluate_run(
         write_ground_truth(out_dir, gt)
         for name, est in estimates.items():
             write_estimate(out_dir, name, est)
+        if paper_gt is not None:
+            write_paper_truth(out_dir, paper_gt)
     variants = {
         name: variant_entry(
             score(est, gt, windows, alignments.get(name, "none"), updates.get(name), segment_lengths_m),
@@ -68,6 +73,11 @@ def evaluate_run(
         )
         for name, est in estimates.items()
     }
+    if paper_gt is not None:
+        for name, est in estimates.items():
+            paper = score_paper_truth(est, paper_gt, windows, alignments.get(name, "none"))
+            for wname, w in variants[name]["windows"].items():
+                w["truth"] = {"paper": paper[wname]}
     doc = build_metrics(scenario, seed, wall_s, variants, check_gates(variants, gates))
     write_metrics_json(out_dir / "metrics.json", doc)
     plots = write_plots(out_dir / "plots", gt, estimates, windows, updates or None, alignments)
@@ -97,7 +107,7 @@ def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dic
         raise ValueError(f"{run_dir / 'metrics.json'}: no variants to take the windows from")
     windows = {name: (w["t0"], w["t1"]) for name, w in first["windows"].items()}
     if gates is None:
-        keys = ("variant", "window", "metric", "threshold", "comparison", "ratio_to")
+        keys = ("variant", "window", "metric", "threshold", "comparison", "ratio_to", "truth")
         gates = load_gates([{k: g[k] for k in keys if k in g} for g in old["gates"]], "metrics.json gates")
     timing = {name: v["timing"] for name, v in old["variants"].items()}
     gt, estimates = read_run(run_dir)
@@ -112,4 +122,5 @@ def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dic
         gates,
         timing=timing,
         write_trajectories=False,
+        paper_gt=read_paper_truth(run_dir),
     )

@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from evaluation.gates import format_gate
-from evaluation.metrics import AXES, FULL_WINDOW
+from evaluation.metrics import AXES, FULL_WINDOW, window_for_truth
 from measurements.io import atomic_write_text
 
 # (variant, t0 s, t1 s) -> (paper row label, RMSE x, y, z in m): Table 2.
@@ -55,11 +55,22 @@ def _table_2(variants: Mapping[str, Mapping]) -> list[str]:
         for wname, w in v["windows"].items():
             paper = _paper_row(name, w)
             ours = [_f(w["rmse_m"][k]) for k in AXES]
+            against_paper = window_for_truth(w, "paper")
+            ours_paper = [_f(against_paper["rmse_m"][k]) if against_paper else "—" for k in AXES]
             theirs = [f"{x:.4f}" for x in paper[1]] if paper else ["—"] * 3
             label = f"{name} ({w['t0']:g} s to {w['t1']:g} s, {wname})"
-            rows.append([label, *ours, *theirs, paper[0] if paper else "—"])
-    header = ["run", "RMSE x", "RMSE y", "RMSE z", "paper x", "paper y", "paper z", "paper row"]
-    return ["## Path RMSE per window (paper Table 2 layout, m, nav x north, y east, z down)", "", *_table(header, rows)]
+            rows.append([label, *ours, *ours_paper, *theirs, paper[0] if paper else "—"])
+    header = ["run", "RMSE x", "RMSE y", "RMSE z", "paper-truth x", "paper-truth y", "paper-truth z"]
+    header += ["paper x", "paper y", "paper z", "paper row"]
+    return [
+        "## Path RMSE per window (paper Table 2 layout, m, nav x north, y east, z down)",
+        "",
+        "RMSE x/y/z: against the true trajectory. Paper-truth x/y/z: against the paper's own truth (Fig. 13:",
+        "the receiver's fixes minus the first fix for x/y, the barometer's height above its value at rest for",
+        "z, lever arm removed), the one its Table 2 was scored against.",
+        "",
+        *_table(header, rows),
+    ]
 
 
 def _table_1(variants: Mapping[str, Mapping]) -> list[str]:
@@ -110,6 +121,8 @@ def _accuracy(variants: Mapping[str, Mapping]) -> list[str]:
 
 def _gate_row(g: Mapping) -> list[object]:
     metric = g["metric"] + (f" / {g['ratio_to']}" if g.get("ratio_to") else "")
+    if g.get("truth", "true") != "true":
+        metric += f" ({g['truth']} truth)"
     value = "n/a" if g["value"] is None else f"{g['value']:.4g}"
     op = "≤" if g.get("comparison", "max") == "max" else "≥"
     return [

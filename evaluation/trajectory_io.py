@@ -19,6 +19,7 @@ from measurements.io import atomic_open
 from measurements.so3 import R_from_quat_xyzw, quat_xyzw_from_R
 
 GROUND_TRUTH_NAME = "ground_truth"
+PAPER_TRUTH_NAME = "paper_truth"  # the paper's truth (GPS + barometer, evaluation.frames.paper_truth_in_nav)
 _TUM_FMT = "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f"
 _COV_HEADER = "t,P_xx,P_xy,P_xz,P_yy,P_yz,P_zz"
 _COV_FMT = "%.6f,%.9e,%.9e,%.9e,%.9e,%.9e,%.9e"
@@ -91,13 +92,26 @@ def write_ground_truth(run_dir: str | Path, gt_nav: NavTrack) -> Path:
     return path
 
 
+def write_paper_truth(run_dir: str | Path, paper_gt: NavTrack) -> Path:
+    """Write ``paper_truth.tum`` (nav frame; positions from GPS and barometer, true attitude) into ``run_dir``."""
+    path = Path(run_dir) / f"{PAPER_TRUTH_NAME}.tum"
+    write_tum(path, paper_gt.t_s, paper_gt.p_nb_m, paper_gt.R_nb)
+    return path
+
+
+def read_paper_truth(run_dir: str | Path) -> NavTrack | None:
+    """``paper_truth.tum`` of a run folder, or None when the run has none."""
+    path = Path(run_dir) / f"{PAPER_TRUTH_NAME}.tum"
+    return read_tum(path) if path.exists() else None
+
+
 def read_run(run_dir: str | Path) -> tuple[NavTrack, dict[str, EstimateTrack]]:
     """Ground truth and every ``<variant>.tum`` of a run folder, for re-scoring from files."""
     run_dir = Path(run_dir)
     gt_path = run_dir / f"{GROUND_TRUTH_NAME}.tum"
     if not gt_path.exists():
         raise TrajectoryFileError(f"{gt_path}: no ground truth in this run folder")
-    names = sorted(p.stem for p in run_dir.glob("*.tum") if p.stem != GROUND_TRUTH_NAME)
+    names = sorted(p.stem for p in run_dir.glob("*.tum") if p.stem not in (GROUND_TRUTH_NAME, PAPER_TRUTH_NAME))
     return read_tum(gt_path), {name: read_estimate(run_dir, name) for name in names}
 
 

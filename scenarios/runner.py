@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pymap3d
 
-from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav
+from evaluation.frames import gps_fixes_in_nav, ground_truth_in_nav, paper_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
 from evaluation.metrics_json import write_metrics_json
@@ -110,6 +110,9 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         nav_origin = (ds.gps[0].lat_deg, ds.gps[0].lon_deg, ds.gps[0].height_m)
     eval_origin, origin_error_m = evaluation_origin(ds, nav_origin, est_cfg)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
+    paper_gt = None  # the paper's truth needs the receiver's fixes of the outages (mav0/gps0_reference)
+    if len(ds.gps_reference) >= 2 and ds.baro:
+        paper_gt = paper_truth_in_nav(ds.gps_reference, ds.baro, gt_nav, nav_origin, est_cfg.gps.t_bg_m)
     duration = float(ds.ground_truth.t_s[-1])
     windows = make_windows(duration, gps_outages(scenario.sim))
     gates = [g for g in scenario.gates if g.variant in variants and (g.ratio_to is None or g.ratio_to in variants)]
@@ -129,6 +132,7 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
         vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
         frames=results["ekf"].frames if "ekf" in results else None,
         features_px=results["ekf"].features_px if "ekf" in results else None,
+        paper_gt=paper_gt,
     )
     stage["scoring_s"] = time.perf_counter() - t
     extra = {

@@ -1,7 +1,8 @@
 """EuRoC/ASL-layout dataset folder (DESIGN.md §3): write simulated records, read them back as records.
 
 Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
-``data.csv`` and a ``sensor.yaml``), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
+``data.csv`` and a ``sensor.yaml``), ``gps0_reference`` (gps0's columns: every fix the receiver made, the
+ones withheld from the estimator during scripted outages included; for scoring against the paper's truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
 only when images are written). Timestamps are integer nanoseconds on the one scenario clock.
 Every file is written to a temporary name and renamed (``measurements.io``).
 """
@@ -10,7 +11,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -68,7 +69,9 @@ def write_imu(root: Path, samples: Sequence[ImuSample], sensor_yaml: dict[str, A
     _write_yaml(d / "sensor.yaml", sensor_yaml)
 
 
-def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) -> None:
+def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any], folder: str = "gps0") -> None:
+    """``mav0/<folder>/``: ``gps0`` (the fixes the estimator gets) or ``gps0_reference`` (every fix the
+    receiver made, those withheld during scripted outages included: the paper's scoring reference)."""
     t = ns([f.t_s for f in fixes])
     cols = np.array(
         [[f.lat_deg, f.lon_deg, f.height_m, *f.v_ned_m_s, f.h_acc_m, f.v_acc_m] for f in fixes], dtype=float
@@ -80,7 +83,7 @@ def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) 
             f"{ti},{c[0]:.10f},{c[1]:.10f},{c[2]:.4f},{c[3]:.4f},{c[4]:.4f},{c[5]:.4f},"
             f"{c[6]:.4f},{c[7]:.4f},{int(f.num_sats)},{f.speed_acc_m_s:.4f}\n"
         )
-    d = root / "mav0" / "gps0"
+    d = root / "mav0" / folder
     atomic_write_text(d / "data.csv", buf.getvalue())
     _write_yaml(d / "sensor.yaml", sensor_yaml)
 
@@ -147,6 +150,7 @@ class Dataset:
     ideal_vo: list[RelativePose]
     camera_times_s: np.ndarray
     sensor_yaml: dict[str, dict[str, Any]]
+    gps_reference: list[GpsFix] = field(default_factory=list)  # mav0/gps0_reference; for scoring only
 
 
 def _load_csv(path: Path, ncols: int) -> np.ndarray:
@@ -186,12 +190,9 @@ def read_dataset(root: str | Path) -> Dataset:
     imu = [ImuSample(float(t), r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t, imu_d, strict=True)]
 
     gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
-    gps_d = _load_csv(m / "gps0" / "data.csv", 11)
-    gps_t = _t_s(m / "gps0" / "data.csv")
-    gps = [
-        GpsFix(float(t), float(t) + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
-        for t, r in zip(gps_t, gps_d, strict=True)
-    ]
+    gps = _read_gps(m / "gps0" / "data.csv", gps_latency)
+    ref_csv = m / "gps0_reference" / "data.csv"
+    gps_reference = _read_gps(ref_csv, gps_latency) if ref_csv.is_file() else []
 
     baro_latency = float(sensors.get("baro0", {}).get("latency_s", 0.0))
     baro_d = _load_csv(m / "baro0" / "data.csv", 3)
@@ -237,4 +238,12 @@ def read_dataset(root: str | Path) -> Dataset:
 
     cam_csv = m / "cam0" / "data.csv"
     cam_t = _t_s(cam_csv) if cam_csv.is_file() else np.zeros(0)
-    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors)
+    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors, gps_reference)
+
+
+def _read_gps(path: Path, latency_s: float) -> list[GpsFix]:
+    data, t_s = _load_csv(path, 11), _t_s(path)
+    return [
+        GpsFix(float(t), float(t) + latency_s, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
+        for t, r in zip(t_s, data, strict=True)
+    ]

@@ -40,7 +40,10 @@ def write_dataset(sim: Simulation, root: Path, *, images: bool = False, progress
         sim.sensors.imu.samples,
         {"sensor_type": "imu", "T_BS": identity, "frame": "body FRD", **to_dict(cfg.imu)},
     )
-    dataset.write_gps(root, sim.sensors.gps, {"sensor_type": "gps", **to_dict(cfg.gps), "origin": to_dict(cfg.origin)})
+    gps_yaml = {"sensor_type": "gps", **to_dict(cfg.gps), "origin": to_dict(cfg.origin)}
+    dataset.write_gps(root, sim.sensors.gps, gps_yaml)
+    reference_yaml = {**gps_yaml, "sensor_type": "gps_reference", "use": "scoring only, never the estimator"}
+    dataset.write_gps(root, sim.sensors.gps_reference, reference_yaml, folder="gps0_reference")
     dataset.write_baro(root, sim.sensors.baro, {"sensor_type": "barometer", **to_dict(cfg.baro)})
     dataset.write_ground_truth(
         root,

@@ -4,7 +4,8 @@ The antenna sits at ``t_bg_m`` in the body frame (the paper's t_ig, Eq. 39): p_g
 v_g = v_w + R_wb (omega_b x t_bg). Position error per world axis = white + first-order Gauss-Markov
 (correlation time of minutes, as the slowly wandering error of a standalone receiver); velocity error white.
 The receiver's reported accuracy is the 1-sigma of that error model, so it matches the true spread.
-Events: ``gps_outage`` (no fixes), ``gps_degraded`` (all errors and reported accuracies scaled, fewer
+Events: ``gps_outage`` (no fixes delivered; the receiver's fixes of those times are kept apart as the
+scoring reference, :meth:`GpsModel.simulate_receiver`), ``gps_degraded`` (all errors and reported accuracies scaled, fewer
 satellites), ``gps_multipath`` (a position offset, reported accuracy unchanged).
 """
 
@@ -61,6 +62,14 @@ class GpsModel:
         self, trace: PhysicsTrace, events: Sequence[Event], rng: np.random.Generator, origin: GeodeticOrigin
     ) -> list[GpsFix]:
         """Fixes at times k / rate_hz inside the trace, except inside ``gps_outage`` windows."""
+        fixes, withheld = self.simulate_receiver(trace, events, rng, origin)
+        return [f for f, w in zip(fixes, withheld, strict=True) if not w]
+
+    def simulate_receiver(
+        self, trace: PhysicsTrace, events: Sequence[Event], rng: np.random.Generator, origin: GeodeticOrigin
+    ) -> tuple[list[GpsFix], np.ndarray]:
+        """Every fix the receiver computes (outages included) and a mask of those a ``gps_outage`` withholds
+        from the estimator. The paper scored against such fixes (Fig. 13: GPS minus its value at take-off)."""
         cfg = self.config
         t = clock_times(trace, cfg.rate_hz)
         kin = kinematics_at(trace, t)
@@ -83,7 +92,7 @@ class GpsModel:
         scale = np.ones(m)
         sats = np.full(m, cfg.num_sats)
         offset_w = np.zeros((m, 3))
-        keep = np.ones(m, dtype=bool)
+        withheld = np.zeros(m, dtype=bool)
         for ev in of_type(events, GpsDegraded):
             on = ev.active(t)
             scale[on] *= ev.error_scale
@@ -91,11 +100,11 @@ class GpsModel:
         for ev in of_type(events, GpsMultipath):
             offset_w[ev.active(t)] += np.asarray(ev.offset_enu_m)
         for ev in of_type(events, GpsOutage):
-            keep &= ~ev.active(t)
+            withheld |= ev.active(t)
 
         lat, lon, h = world_to_geodetic(p_g_w + err_p_w * scale[:, None] + offset_w, origin)
         v_n = world_velocity_to_local_ned(v_g_w, origin, lat, lon) + err_v_n * scale[:, None]
-        return [
+        fixes = [
             GpsFix(
                 t_s=float(t[i]),
                 t_arrival_s=float(t[i] + cfg.latency_s),
@@ -108,5 +117,6 @@ class GpsModel:
                 num_sats=int(sats[i]),
                 speed_acc_m_s=cfg.velocity_sigma_m_s * float(scale[i]),
             )
-            for i in np.flatnonzero(keep)
+            for i in range(m)
         ]
+        return fixes, withheld

@@ -59,6 +59,7 @@ class SensorStreams:
     gps: list[GpsFix]
     baro: list[BaroSample]
     ground_truth: GroundTruthTrack
+    gps_reference: list[GpsFix] = field(default_factory=list)  # every fix, those withheld in outages too
 
 
 def load_suite_config(data: Any, path: str = "sensors") -> SensorSuiteConfig:
@@ -91,7 +92,8 @@ def simulate_sensors(
 ) -> SensorStreams:
     """IMU, GPS, barometer and ground truth for one flight (the camera and its VO are rendered elsewhere)."""
     imu = ImuModel(config.imu).simulate(trace, stream(seed, "imu"))
-    gps = GpsModel(config.gps).simulate(trace, events, stream(seed, "gps"), config.origin)
+    gps_all, withheld = GpsModel(config.gps).simulate_receiver(trace, events, stream(seed, "gps"), config.origin)
+    gps = [f for f, w in zip(gps_all, withheld, strict=True) if not w]
     baro = BaroModel(config.baro).simulate(trace, events, stream(seed, "baro"), config.origin.height_m)
     truth = make_ground_truth(trace, imu, config.ground_truth_rate_hz, config.origin)
-    return SensorStreams(imu=imu, gps=gps, baro=baro, ground_truth=truth)
+    return SensorStreams(imu=imu, gps=gps, baro=baro, ground_truth=truth, gps_reference=gps_all)

@@ -74,3 +74,31 @@ def test_load_gates_from_yaml_dicts() -> None:
         load_gates([{"variant": "ekf", "window": "full", "metric": "x", "thresh": 1}])
     with pytest.raises(ConfigError, match="expected a list"):
         load_gates({"variant": "ekf"})
+
+
+def test_gate_names_its_truth() -> None:
+    paper = {"rmse_m": {"x": 1.2, "y": 1.0, "z": 0.3}}
+    variants = {
+        "ekf": {"windows": {"gps_outage": {"rmse_m": {"x": 3.1, "y": 2.0, "z": 0.5}, "truth": {"paper": paper}}}}
+    }
+    true_gate, paper_gate = (
+        Gate("ekf", "gps_outage", "rmse_m.x", 2.0),
+        Gate("ekf", "gps_outage", "rmse_m.x", 2.0, truth="paper"),
+    )
+    r_true, r_paper = check_gates(variants, [true_gate, paper_gate])
+    assert (r_true["value"], r_true["passed"], r_true["truth"]) == (3.1, False, "true")
+    assert (r_paper["value"], r_paper["passed"], r_paper["truth"]) == (1.2, True, "paper")
+    assert r_paper["message"] == "PASS ekf/gps_outage rmse_m.x [paper truth] = 1.2 <= 2"
+    with pytest.raises(GateError, match="not scored against it"):
+        check_gates({"ekf": {"windows": {"gps_outage": {"rmse_m": {"x": 1.0}}}}}, [paper_gate])
+
+
+def test_gate_truth_and_stat_are_validated_at_load() -> None:
+    base = {"variant": "ekf", "window": "full", "metric": "rmse_m.x", "threshold": 1.0}
+    (g,) = load_gates([{**base, "truth": True}])  # YAML's `truth: true` is a boolean
+    assert g.truth == "true" and g.stat == "median"
+    assert load_gates([{**base, "truth": "paper", "stat": "p90"}])[0].stat == "p90"
+    with pytest.raises(ConfigError, match=r"gates\[0\].truth: 'gps' is not allowed; allowed values: true, paper"):
+        load_gates([{**base, "truth": "gps"}])
+    with pytest.raises(ConfigError, match=r"gates\[0\].stat: 'p99.9' is not allowed"):
+        load_gates([{**base, "stat": "p99.9"}])

@@ -40,3 +40,15 @@ def test_paper_300_360_rows(scored) -> None:
         v["windows"]["gps_outage"].update(t0=300.0, t1=360.0)
     text = render_report(doc)
     assert "1.3782 | 2.2670 | 0.5859" in text and "19.8595 | 66.4899 | 0.6047" in text
+
+
+def test_table_2_shows_both_truths(scored) -> None:
+    doc = copy.deepcopy(scored.doc)
+    w = doc["variants"]["ekf"]["windows"]["gps_outage"]
+    w.update(t0=500.0, t1=720.0, truth={"paper": {"rmse_m": {"x": 1.25, "y": 2.5, "z": 0.125}}})
+    text = render_report(doc)
+    assert "| paper-truth x | paper-truth y | paper-truth z |" in text
+    ekf_row = next(line for line in text.splitlines() if line.startswith("| ekf (500 s to 720 s"))
+    assert "| 1.2500 | 2.5000 | 0.1250 | 3.5654 | 3.8767 | 0.5535 |" in ekf_row
+    no_vo_row = next(line for line in text.splitlines() if line.startswith("| ekf_no_vo ("))
+    assert "| — | — | — |" in no_vo_row  # not scored against the paper's truth

@@ -60,6 +60,11 @@ def test_round_trip(tmp_path) -> None:
     dataset.write_relative_poses(tmp_path, "ideal_vo0", vo, {"rate_hz": 10})
     dataset.write_camera_index(tmp_path, "cam0", np.array([0.1, 0.2]), {"rate_hz": 10})
     ds = dataset.read_dataset(tmp_path)
+    assert ds.gps_reference == []  # a dataset without gps0_reference (older, or not simulated) reads as none
+    dataset.write_gps(tmp_path, gps[::2], {"rate_hz": 4, "latency_s": 0.1}, folder="gps0_reference")
+    ds = dataset.read_dataset(tmp_path)
+    assert [f.t_s for f in ds.gps_reference] == pytest.approx([f.t_s for f in gps[::2]])
+    assert [f.lat_deg for f in ds.gps_reference] == pytest.approx([f.lat_deg for f in gps[::2]], abs=1e-10)
 
     assert [s.t_s for s in ds.imu] == pytest.approx([s.t_s for s in imu], abs=1e-12)
     assert np.allclose([s.gyro_b_rad_s for s in ds.imu], [s.gyro_b_rad_s for s in imu], rtol=1e-9)

@@ -8,7 +8,7 @@ from sim_world.dataset import read_dataset
 from sim_world.export import ensure_dataset, main
 from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
 
-FILES = ("imu0", "gps0", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
+FILES = ("imu0", "gps0", "gps0_reference", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
 
 
 def _export(tmp_path, name: str, seed: int):
@@ -38,6 +38,20 @@ def test_dataset_layout_and_sensor_yaml(tmp_path) -> None:
     assert ds.sensor_yaml["imu0"]["gyroscope_noise_density"] > 0
     assert "origin" in ds.sensor_yaml["state_groundtruth_estimate0"]
     assert 1.0 / np.median(np.diff(ds.ground_truth.t_s)) >= 200.0
+
+
+def test_outage_fixes_are_withheld_from_gps0_and_kept_in_gps0_reference(tmp_path) -> None:
+    out = tmp_path / "outage"
+    assert main(["ci_outage", "--out", str(out), "--no-progress"]) == 0  # GPS lost over [50, 90) s
+    ds = read_dataset(out)
+    t = np.array([f.t_s for f in ds.gps])
+    t_ref = np.array([f.t_s for f in ds.gps_reference])
+    assert not np.any((t >= 50.0) & (t < 90.0))
+    assert np.count_nonzero((t_ref >= 50.0) & (t_ref < 90.0)) == 160  # 40 s at 4 Hz
+    outside = np.isin(t_ref, t)
+    assert np.array_equal(t_ref[outside], t)  # the same fixes outside the outage
+    assert [f.lat_deg for f in ds.gps] == [f.lat_deg for f, o in zip(ds.gps_reference, outside, strict=True) if o]
+    assert ds.sensor_yaml["gps0_reference"]["sensor_type"] == "gps_reference"
 
 
 def test_cache_hit_and_miss(tmp_path) -> None:

@@ -98,6 +98,19 @@ def test_no_fix_inside_an_outage_and_fixes_resume_after() -> None:
     assert t.min() == 0.0 and 20.0 in t and t.max() == pytest.approx(49.75)
 
 
+def test_receiver_keeps_the_withheld_fixes_for_scoring() -> None:
+    model = _gps()
+    trace = static_trace(60.0, 100.0)
+    events = [GpsOutage(t0_s=10.0, t1_s=20.0)]
+    every, withheld = model.simulate_receiver(trace, events, stream(4, "gps"), ORIGIN)
+    delivered = model.simulate(trace, events, stream(4, "gps"), ORIGIN)
+    t = np.array([f.t_s for f in every])
+    np.testing.assert_array_equal(withheld, (t >= 10.0) & (t < 20.0))
+    # The outage withholds fixes, it does not change them: the delivered ones are the others, byte for byte.
+    assert [f.t_s for f in delivered] == list(t[~withheld])
+    assert [f.lat_deg for f in delivered] == [f.lat_deg for f, w in zip(every, withheld, strict=True) if not w]
+
+
 def test_degraded_scales_error_and_reported_accuracy_with_fewer_satellites() -> None:
     model = _gps()
     trace = static_trace(7200.0, model.config.rate_hz)
