@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -98,7 +99,7 @@ class CleanFrameCache:
             left, right = self.renderer.render_clean(p_w, R_wb)
             pair = np.hstack([left, right])
             path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(".tmp.png")
+            tmp = path.with_suffix(f".tmp{os.getpid()}.png")  # concurrent runs may render the same pose
             cv2.imwrite(str(tmp), pair, PNG_PARAMS)
             tmp.replace(path)
         W = self.renderer.cam_cfg.width_px

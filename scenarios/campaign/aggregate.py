@@ -1,0 +1,163 @@
+"""A campaign's figures from its run folders: statistics over seeds, Monte Carlo NEES, gates on a statistic.
+
+Everything here is computed from the files of finished run folders (metrics.json, ``<variant>.tum``,
+``<variant>.cov.csv``, ``ground_truth.tum``), so the figures do not depend on which backend ran a job,
+in which order, or whether the campaign was resumed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import chi2
+
+from evaluation.gates import Gate, GateError, evaluate_gate, format_gate
+from evaluation.metrics import AXES
+from evaluation.metrics_json import read_metrics_json
+from evaluation.trajectory_io import GROUND_TRUTH_NAME, read_estimate, read_tum
+
+# Per window, the metrics a campaign summarises (dotted paths into the window dict).
+METRICS = (
+    *(f"rmse_m.{a}" for a in AXES),
+    "rmse_horizontal_m",
+    "ate_rmse_m",
+    "max_error_m",
+    "rpe_drift_pct",
+    "nees_pos_mean",
+    *(f"truth.paper.rmse_m.{a}" for a in AXES),
+    "truth.paper.rmse_horizontal_m",
+    "truth.paper.ate_rmse_m",
+)
+NEES_GRID_HZ = 1.0  # the ensemble NEES is taken on a 1 Hz grid (consecutive 100 Hz samples say little more)
+
+
+def statistic(values: Sequence[float], stat: str) -> float:
+    """``median``, ``mean``, ``min``, ``max`` or ``pNN`` (the NN-th percentile, linear interpolation)."""
+    v = np.asarray(values, float)
+    if stat.startswith("p"):
+        return float(np.percentile(v, float(stat[1:])))
+    return float({"median": np.median, "mean": np.mean, "min": np.min, "max": np.max}[stat](v))
+
+
+def summary(per_seed: Mapping[int, float | None]) -> dict:
+    """median, mean, IQR (25th and 75th percentiles), min, max over the seeds with a value, and each seed's."""
+    vals = [v for v in per_seed.values() if v is not None and math.isfinite(v)]
+    out: dict = {"n": len(vals), "per_seed": {str(s): v for s, v in sorted(per_seed.items())}}
+    if vals:
+        out.update(
+            median=statistic(vals, "median"),
+            mean=statistic(vals, "mean"),
+            iqr=[statistic(vals, "p25"), statistic(vals, "p75")],
+            min=min(vals),
+            max=max(vals),
+        )
+    else:
+        out.update(median=None, mean=None, iqr=None, min=None, max=None)
+    return out
+
+
+def _get(node: Mapping, dotted: str) -> float | None:
+    for key in dotted.split("."):
+        if not isinstance(node, Mapping) or key not in node:
+            return None
+        node = node[key]
+    return float(node) if isinstance(node, int | float) and not isinstance(node, bool) else None
+
+
+def results(docs: Mapping[int, Mapping]) -> dict:
+    """``variant -> window -> metric -> summary`` over the metrics.json documents of one setting's seeds."""
+    out: dict = {}
+    first = next(iter(docs.values()))
+    for variant, v in first["variants"].items():
+        for window in v["windows"]:
+            for metric in METRICS:
+                per_seed = {
+                    seed: _get(d["variants"].get(variant, {}).get("windows", {}).get(window, {}), metric)
+                    for seed, d in docs.items()
+                }
+                if any(x is not None for x in per_seed.values()):
+                    out.setdefault(variant, {}).setdefault(window, {})[metric] = summary(per_seed)
+    return out
+
+
+def campaign_gates(setting: str, gates: Sequence[Gate], docs: Mapping[int, Mapping]) -> list[dict]:
+    """Each gate on its statistic (``gate.stat``) of the per-seed values; a seed without a value fails it."""
+    out = []
+    for gate in gates:
+        per_seed: dict[int, float | None] = {}
+        for seed, doc in docs.items():
+            try:
+                per_seed[seed] = evaluate_gate(doc["variants"], gate)["value"]
+            except GateError:
+                per_seed[seed] = None
+        vals = list(per_seed.values())
+        value = None if not vals or any(v is None for v in vals) else statistic(vals, gate.stat)
+        ok = value is not None and (value <= gate.threshold if gate.comparison == "max" else value >= gate.threshold)
+        result = {
+            "setting": setting,
+            "variant": gate.variant,
+            "window": gate.window,
+            "metric": gate.metric,
+            "truth": gate.truth,
+            "stat": gate.stat,
+            "value": value,
+            "threshold": gate.threshold,
+            "comparison": gate.comparison,
+            "passed": bool(ok),
+            "per_seed": {str(s): v for s, v in sorted(per_seed.items())},
+        }
+        if gate.ratio_to is not None:
+            result["ratio_to"] = gate.ratio_to
+        result["message"] = f"[{setting}] " + format_gate(result)
+        out.append(result)
+    return out
+
+
+def monte_carlo_nees(
+    run_dirs: Mapping[int, Path], variant: str, windows: Mapping[str, tuple[float, float]]
+) -> dict | None:
+    """The ensemble-average position NEES over seeds at each time of a 1 Hz grid (ov_eval / MINS style):
+    for N seeds, N * ANEES(t) ~ chi^2(3 N) for a consistent filter, so its two-sided 95 % band is
+    chi^2_{0.025, 0.975}(3 N) / N. Returns the series, the band, and per window the mean and the fraction of
+    grid times inside the band; None when the variant has no covariance."""
+    nees_rows = []
+    grid = None
+    for _, run_dir in sorted(run_dirs.items()):
+        est, gt = read_estimate(run_dir, variant), read_tum(Path(run_dir) / f"{GROUND_TRUTH_NAME}.tum")
+        if not np.any(est.P_p_m2):
+            return None
+        if grid is None:
+            t0, t1 = max(est.t_s[0], gt.t_s[0]), min(est.t_s[-1], gt.t_s[-1])
+            grid = np.arange(math.ceil(t0), math.floor(t1) + 1e-9, 1.0 / NEES_GRID_HZ)
+        err = np.column_stack(
+            [np.interp(grid, est.t_s, est.p_nb_m[:, i]) - np.interp(grid, gt.t_s, gt.p_nb_m[:, i]) for i in range(3)]
+        )
+        P = np.stack([np.interp(grid, est.t_s, est.P_p_m2[:, i, j]) for i in range(3) for j in range(3)], -1)
+        P = P.reshape(-1, 3, 3)
+        nees_rows.append(np.einsum("ni,ni->n", err, np.linalg.solve(P, err[..., None])[..., 0]))
+    if grid is None:
+        return None
+    n = len(nees_rows)
+    anees = np.mean(nees_rows, axis=0)
+    lo, hi = (float(x) for x in chi2.ppf([0.025, 0.975], 3 * n) / n)
+    per_window = {}
+    for name, (a, b) in windows.items():
+        sel = (grid >= a) & (grid <= b)
+        if np.any(sel):
+            inside = (anees[sel] >= lo) & (anees[sel] <= hi)
+            per_window[name] = {"anees_mean": float(np.mean(anees[sel])), "fraction_in_band": float(np.mean(inside))}
+    return {
+        "n_seeds": n,
+        "dof": 3 * n,
+        "band_95": [lo, hi],
+        "windows": per_window,
+        "t_s": grid.tolist(),
+        "anees": anees.tolist(),
+    }
+
+
+def read_docs(run_dirs: Mapping[int, Path]) -> dict[int, dict]:
+    return {seed: read_metrics_json(Path(d) / "metrics.json") for seed, d in sorted(run_dirs.items())}
