@@ -1,6 +1,7 @@
 name: ci_high_altitude
 description: "CI: a climb to 100+ m above ground; long-range VO"
 seed: 3
+images: cache  # the campaign's seeds share the clean renders (noise added on reading): each pose renders once
 mission: {preset: ci_high_altitude}
 timeline:
   - {type: gps_outage, t0_s: 60.0, t1_s: 110.0}

@@ -1,6 +1,7 @@
 name: ci_outage
 description: "CI: a short low-altitude flight with GPS lost for its last 40 s"
 seed: 3
+images: cache  # the campaign's seeds share the clean renders (noise added on reading): each pose renders once
 mission: {preset: ci_outage}
 timeline:
   - {type: gps_outage, t0_s: 50.0, t1_s: 90.0}

@@ -6,9 +6,10 @@ timeline:
   - {type: gps_outage, t0_s: 500.0, t1_s: 720.0}
 variants: [ekf, ekf_no_vo, ekf_ideal_vo]
 gates:
-  # The paper's Table 2 figures for the full system over [500, 720] s; never loosened.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 3.57}  # paper Table 2: 3.5654 m
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 3.88}  # paper Table 2: 3.8767 m
-  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.55}  # paper Table 2: 0.5535 m
+  # The paper's Table 2 figures for the full system over [500, 720] s, against the truth the paper scored
+  # against (truth: paper: GPS minus its first fix, barometer minus its value at rest); never loosened.
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 3.57, truth: paper}  # paper Table 2: 3.5654 m
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 3.88, truth: paper}  # paper Table 2: 3.8767 m
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.55, truth: paper}  # paper Table 2: 0.5535 m
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 5.0, comparison: min}  # IMU alone drifts
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}  # IMU alone drifts

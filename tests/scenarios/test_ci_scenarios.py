@@ -1,6 +1,8 @@
-"""The replay layer: each short ci_* scenario end to end (simulate, render, VO, EKF, score) with its gates.
+"""The replay layer: each short ci_* scenario end to end (simulate, render, VO, EKF, score) over three seeds,
+through the campaign code, with its gates on the median across the seeds.
 
-This is what makes CI fail when a change makes the estimator worse.
+This is what makes CI fail when a change makes the estimator worse: one seed cannot tell a regression from
+luck. The seeds share the flight's clean renders (only the noise differs), so seeds 2 and 3 render nothing.
 """
 
 from __future__ import annotations
@@ -10,10 +12,12 @@ import json
 import pytest
 from rerun.chunk import RrdReader
 
+from scenarios.campaign.__main__ import main as campaign_main
 from scenarios.run import EXIT_OK, main
 from sim_world.spec import known_scenarios
 
 CI_SCENARIOS = [n for n in known_scenarios() if n.startswith("ci_")]
+CI_SEEDS = "3"  # seeds 1, 2, 3
 
 
 def test_there_are_ci_scenarios() -> None:
@@ -22,15 +26,22 @@ def test_there_are_ci_scenarios() -> None:
 
 @pytest.mark.render
 @pytest.mark.parametrize("name", CI_SCENARIOS)
-def test_ci_scenario_passes_its_gates(name: str, tmp_path, capsys) -> None:
+def test_ci_scenario_passes_its_gates_on_the_median_of_3_seeds(name: str, tmp_path, capsys) -> None:
     out = tmp_path / name
-    rerun = name == "ci_low_altitude"  # one replay also writes run.rrd with the camera and VO
-    rc = main([name, "--out", str(out), "--no-progress", *(["--rerun"] if rerun else [])])
+    rc = campaign_main([name, "--seeds", CI_SEEDS, "--jobs", "1", "--out", str(out)])
     summary = capsys.readouterr().out
-    print(summary)  # shown by pytest on failure: the per-variant RMSE and every gate line
-    doc = json.loads((out / "metrics.json").read_text())
+    print(summary)  # shown by pytest on failure: every gate line with its median
+    doc = json.loads((out / "campaign.json").read_text())
     assert doc["gates"], f"{name} has no gates"
+    assert all(g["stat"] == "median" for g in doc["gates"])
+    assert [r["status"] for r in doc["runs"]] == ["ok"] * 3, doc["runs"]
     assert rc == EXIT_OK, summary
-    if rerun:
-        entities = set(RrdReader(out / "run.rrd").store().schema().entity_paths())
-        assert {"/camera/left", "/camera/left/features", "/vo/mode", "/nav/ekf", "/nav/gps"} <= entities
+
+
+@pytest.mark.render
+def test_a_ci_run_writes_the_camera_and_vo_into_run_rrd(tmp_path, capsys) -> None:
+    out = tmp_path / "ci_low_altitude"
+    main(["ci_low_altitude", "--out", str(out), "--no-progress", "--rerun"])  # gates: the campaign test's job
+    print(capsys.readouterr().out)
+    entities = set(RrdReader(out / "run.rrd").store().schema().entity_paths())
+    assert {"/camera/left", "/camera/left/features", "/vo/mode", "/nav/ekf", "/nav/gps"} <= entities
