@@ -100,7 +100,7 @@ def ensure_dataset(
     root = Path(cache_root) / f"{spec.name}-{key}"
     if use_cache and (root / STAMP).is_file() and (root / STAMP).read_text().strip() == key:
         return root, None
-    sim = simulate(spec, progress=progress)
+    sim = simulate(spec, progress=progress, flight_cache=Path(cache_root).parent / "flights")
     root.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{root.name}.", dir=root.parent))
     try:

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import pickle
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from measurements import RelativePose, StereoCalibration
+from measurements.io import atomic_write_bytes
 from sim_world.flight import FlightResult, simulate_flight
 from sim_world.render.calibration import make_calibration
 from sim_world.render.config import CameraConfig
@@ -47,12 +50,16 @@ def camera_times_s(camera: CameraConfig, duration_s: float, events: tuple = (), 
     return t[keep]
 
 
-def simulate(spec: SimSpec, *, progress: bool = False) -> Simulation:
-    """Fly the mission and run the sensor models (each on its own random stream)."""
+def simulate(spec: SimSpec, *, progress: bool = False, flight_cache: Path | None = None) -> Simulation:
+    """Fly the mission and run the sensor models (each on its own random stream).
+
+    The flight does not depend on the seed (only the sensors' and images' noise do): with ``flight_cache``
+    a folder, it is flown once per mission, terrain and simulator source and read back for other seeds.
+    """
     timing: dict[str, float] = {}
     t0 = time.perf_counter()
     terrain = Terrain(spec.world.terrain)
-    flight = simulate_flight(spec.mission, terrain, physics_rate_hz=spec.physics_rate_hz, progress=progress)
+    flight = _flight(spec, terrain, flight_cache, progress)
     timing["flight_s"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     sensors = simulate_sensors(flight.trace, spec.sensors, spec.timeline, spec.seed)
@@ -64,3 +71,18 @@ def simulate(spec: SimSpec, *, progress: bool = False) -> Simulation:
     duration_s = float(flight.trace.t_s[-1])
     times = camera_times_s(spec.camera, duration_s, spec.timeline, spec.seed)
     return Simulation(spec, terrain, flight, sensors, ideal_vo, calib, times, timing)
+
+
+def _flight(spec: SimSpec, terrain: Terrain, cache: Path | None, progress: bool) -> FlightResult:
+    path = None if cache is None else Path(cache) / f"{spec.mission.name}-{spec.flight_hash()}.pkl"
+    if path is not None and path.is_file():
+        try:
+            flight = pickle.loads(path.read_bytes())  # our own cache, content-keyed, written atomically
+            if isinstance(flight, FlightResult):
+                return flight
+        except (pickle.UnpicklingError, EOFError, AttributeError, ValueError):
+            pass  # a damaged entry is flown again and replaced
+    flight = simulate_flight(spec.mission, terrain, physics_rate_hz=spec.physics_rate_hz, progress=progress)
+    if path is not None:
+        atomic_write_bytes(path, pickle.dumps(flight, protocol=pickle.HIGHEST_PROTOCOL))
+    return flight

@@ -64,15 +64,23 @@ class SimSpec:
 
     def content_hash(self) -> str:
         """Hash of the resolved spec and of the simulator's source code (cache key)."""
-        h = hashlib.sha256(json.dumps(self.resolved, sort_keys=True).encode())
-        for root in (Path(__file__).parent, Path(__file__).parents[1] / "measurements"):
-            for src in sorted(root.rglob("*")):
-                # The renderer makes no dataset file except the camera calibration (images are streamed).
-                if src.suffix in (".py", ".yaml", ".xml") and (
-                    "render" not in src.parts or src.name == "calibration.py"
-                ):
-                    h.update(src.read_bytes())
-        return h.hexdigest()[:16]
+        return _digest(self.resolved)
+
+    def flight_hash(self) -> str:
+        """Hash of what the flight depends on: mission, terrain, physics rate (not the seed, not the sensors)."""
+        r = self.resolved
+        return _digest({"mission": r["mission"], "terrain": r["world"]["terrain"], "rate": self.physics_rate_hz})
+
+
+def _digest(data: dict[str, Any]) -> str:
+    """sha256 of ``data`` and of the simulator's source code, 16 hex digits."""
+    h = hashlib.sha256(json.dumps(data, sort_keys=True).encode())
+    for root in (Path(__file__).parent, Path(__file__).parents[1] / "measurements"):
+        for src in sorted(root.rglob("*")):
+            # The renderer makes no dataset file except the camera calibration (images are streamed).
+            if src.suffix in (".py", ".yaml", ".xml") and ("render" not in src.parts or src.name == "calibration.py"):
+                h.update(src.read_bytes())
+    return h.hexdigest()[:16]
 
 
 def type_name(event: Any) -> str:

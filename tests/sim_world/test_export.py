@@ -62,3 +62,15 @@ def test_cache_hit_and_miss(tmp_path) -> None:
     assert again == root and sim2 is None
     other, sim3 = ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_low_altitude")), seed=9), tmp_path)
     assert other != root and sim3 is not None
+
+
+def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
+    spec4 = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=4)
+    ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3), tmp_path / "datasets")
+    (flight,) = (tmp_path / "flights").glob("*.pkl")
+    root, sim = ensure_dataset(spec4, tmp_path / "datasets")  # flies nothing: the seed-3 flight is reused
+    assert list((tmp_path / "flights").glob("*.pkl")) == [flight] and sim is not None
+    fresh = tmp_path / "fresh"
+    assert main(["ci_outage", "--out", str(fresh), "--seed", "4", "--no-progress"]) == 0  # flown anew
+    for f in FILES:
+        assert (root / "mav0" / f / "data.csv").read_bytes() == (fresh / "mav0" / f / "data.csv").read_bytes(), f
