@@ -2,8 +2,9 @@
 
 Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
 ``data.csv`` and a ``sensor.yaml``), ``gps0_reference`` (gps0's columns: every fix the receiver made, the
-ones withheld from the estimator during scripted outages included; for scoring against the paper's truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
-only when images are written). Timestamps are integer nanoseconds on the one scenario clock.
+ones withheld from the estimator during scripted outages included; for scoring against the paper's
+truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png`` only when images are written).
+Timestamps are integer nanoseconds on the one scenario clock.
 Every file is written to a temporary name and renamed (``measurements.io``).
 """
 

@@ -5,8 +5,8 @@ v_g = v_w + R_wb (omega_b x t_bg). Position error per world axis = white + first
 (correlation time of minutes, as the slowly wandering error of a standalone receiver); velocity error white.
 The receiver's reported accuracy is the 1-sigma of that error model, so it matches the true spread.
 Events: ``gps_outage`` (no fixes delivered; the receiver's fixes of those times are kept apart as the
-scoring reference, :meth:`GpsModel.simulate_receiver`), ``gps_degraded`` (all errors and reported accuracies scaled, fewer
-satellites), ``gps_multipath`` (a position offset, reported accuracy unchanged).
+scoring reference, :meth:`GpsModel.simulate_receiver`), ``gps_degraded`` (all errors and reported
+accuracies scaled, fewer satellites), ``gps_multipath`` (a position offset, reported accuracy unchanged).
 """
 
 from __future__ import annotations

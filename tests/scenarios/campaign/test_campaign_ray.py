@@ -8,10 +8,10 @@ import pytest
 
 pytest.importorskip("ray")
 
-from test_campaign_run import CHEAP, RUN_FILES, without_timing  # noqa: E402
+from test_campaign_run import CHEAP, RUN_FILES, without_timing
 
-from scenarios.campaign import figures, run_campaign  # noqa: E402
-from scenarios.campaign.plan import make_plan  # noqa: E402
+from scenarios.campaign import figures, run_campaign
+from scenarios.campaign.plan import make_plan
 
 
 def test_ray_and_local_backends_same_figures_same_bytes(tmp_path) -> None:
