@@ -72,6 +72,7 @@ def summarise(plan: Plan, out_dir: Path, outcomes: dict) -> dict:
                 done[job.seed] = job.run_dir
             else:
                 entry["error"] = o["error"]
+                entry["traceback"] = o.get("traceback", [])  # its last lines: where it failed
             runs.append(entry)
         if not done:
             continue

@@ -125,7 +125,11 @@ def render_campaign_report(doc: Mapping, plots: Iterable[str] = ()) -> str:
         lines += _table_2(s["id"], res, windows) + _nees(s["id"], doc["nees"].get(s["id"], {}))
     lines += _gates(doc["gates"])
     if failed:
-        lines += ["## Failed runs", ""] + [f"- `{r['setting']}` seed {r['seed']}: {r['error']}" for r in failed] + [""]
+        lines += ["## Failed runs", ""]
+        for r in failed:
+            where = "; ".join(line.strip() for line in r.get("traceback", [])[:-1])
+            lines.append(f"- `{r['setting']}` seed {r['seed']}: {r['error']}" + (f" (at {where})" if where else ""))
+        lines.append("")
     for s in doc["settings"]:
         lines += _metrics(s["id"], doc["results"].get(s["id"], {}), seeds)
     plots = list(plots)
