@@ -8,7 +8,7 @@ window's time span match the paper's experiment (outage 300-360 s or 500-720 s).
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 from evaluation.gates import format_gate
@@ -175,15 +175,23 @@ def render_report(doc: Mapping, plots: Iterable[str] = ()) -> str:
         *_updates(variants),
         *_timing(variants),
     ]
+    return "\n".join(lines + plot_links(plots))
+
+
+def plot_links(plots: Iterable[str]) -> list[str]:
+    """A ``## Plots`` section with one image link per plot (none when there are none)."""
     plots = list(plots)
-    if plots:
-        lines += ["## Plots", ""] + [f"![{Path(p).stem}]({p})" for p in plots] + [""]
-    return "\n".join(lines)
+    return ["## Plots", ""] + [f"![{Path(p).stem}]({p})" for p in plots] + [""] if plots else []
+
+
+def write_markdown(path: str | Path, render: Callable[[list[str]], str], plots: Iterable[str | Path] = ()) -> Path:
+    """Write ``render(links)`` atomically, the plot paths made relative to the file's folder."""
+    path = Path(path)
+    rel = [Path(os.path.relpath(Path(p).resolve(), path.parent.resolve())).as_posix() for p in plots]
+    atomic_write_text(path, render(rel))
+    return path
 
 
 def write_report(path: str | Path, doc: Mapping, plots: Iterable[str | Path] = ()) -> Path:
     """Write ``report.md`` atomically; plot paths are linked relative to the report's folder."""
-    path = Path(path)
-    rel = [Path(os.path.relpath(Path(p).resolve(), path.parent.resolve())).as_posix() for p in plots]
-    atomic_write_text(path, render_report(doc, rel))
-    return path
+    return write_markdown(path, lambda rel: render_report(doc, rel), plots)

@@ -3,13 +3,11 @@ summarised metric with its per-seed values, the Monte Carlo NEES, the gates on t
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from evaluation.metrics import AXES
-from evaluation.report import PAPER_TABLE_2, _table
-from measurements.io import atomic_write_text
+from evaluation.report import PAPER_TABLE_2, _table, plot_links, write_markdown
 
 
 def _f(x: float | None, digits: int = 3) -> str:
@@ -132,14 +130,8 @@ def render_campaign_report(doc: Mapping, plots: Iterable[str] = ()) -> str:
         lines.append("")
     for s in doc["settings"]:
         lines += _metrics(s["id"], doc["results"].get(s["id"], {}), seeds)
-    plots = list(plots)
-    if plots:
-        lines += ["## Plots", ""] + [f"![{Path(p).stem}]({p})" for p in plots] + [""]
-    return "\n".join(lines)
+    return "\n".join(lines + plot_links(plots))
 
 
 def write_campaign_report(path: str | Path, doc: Mapping, plots: Iterable[str | Path] = ()) -> Path:
-    path = Path(path)
-    rel = [Path(os.path.relpath(Path(p).resolve(), path.parent.resolve())).as_posix() for p in plots]
-    atomic_write_text(path, render_campaign_report(doc, rel))
-    return path
+    return write_markdown(path, lambda rel: render_campaign_report(doc, rel), plots)
