@@ -113,36 +113,26 @@ def prepare_datasets(jobs: Iterable[Job]) -> None:
 def execute(jobs: list[Job], backend: str, n_jobs: int, address: str | None = None) -> Iterator[dict]:
     """Outcomes of ``jobs`` as they finish. With more than one worker, the first job runs alone first, so
     that the others find its clean renders in the cache (seeds differ in noise only, not in poses)."""
-    if not jobs:
-        return
-    if n_jobs > 1:
-        yield from _backend(backend, jobs[:1], 1, address)
-        jobs = jobs[1:]
-    yield from _backend(backend, jobs, n_jobs, address)
+    waves = [jobs[:1], jobs[1:]] if n_jobs > 1 else [jobs]
+    waves = [w for w in waves if w]
+    if waves:
+        yield from (_run_ray(waves, n_jobs, address) if backend == "ray" else _run_local(waves, n_jobs))
 
 
-def _backend(backend: str, jobs: list[Job], n_jobs: int, address: str | None) -> Iterator[dict]:
-    if not jobs:
-        return
-    if backend == "ray":
-        yield from _run_ray(jobs, n_jobs, address)
-    else:
-        yield from _run_local(jobs, n_jobs)
-
-
-def _run_local(jobs: list[Job], n_jobs: int) -> Iterator[dict]:
+def _run_local(waves: list[list[Job]], n_jobs: int) -> Iterator[dict]:
     """A pool of fresh processes (spawned, one job each: no state carried from one run to the next)."""
     ctx = mp.get_context("spawn")
     with ProcessPoolExecutor(max_workers=n_jobs, mp_context=ctx, max_tasks_per_child=1) as pool:
-        futures = {pool.submit(run_job, job): job for job in jobs}
-        for fut in as_completed(futures):
-            try:
-                yield fut.result()
-            except Exception as e:  # the worker process died (killed, out of memory)
-                yield {**_ident(futures[fut]), "status": "failed", "error": f"{type(e).__name__}: {e}"}
+        for wave in waves:
+            futures = {pool.submit(run_job, job): job for job in wave}
+            for fut in as_completed(futures):
+                try:
+                    yield fut.result()
+                except Exception as e:  # the worker process died (killed, out of memory)
+                    yield {**_ident(futures[fut]), "status": "failed", "error": f"{type(e).__name__}: {e}"}
 
 
-def _run_ray(jobs: list[Job], n_jobs: int, address: str | None) -> Iterator[dict]:
+def _run_ray(waves: list[list[Job]], n_jobs: int, address: str | None) -> Iterator[dict]:
     """Each job a Ray task (one CPU each). ``address``: an existing cluster (its nodes need this project
     installed and the campaign folder on a shared file system); None starts a local Ray instance."""
     try:
@@ -156,14 +146,15 @@ def _run_ray(jobs: list[Job], n_jobs: int, address: str | None) -> Iterator[dict
         ray.init(**kwargs, include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
     try:
         task = ray.remote(num_cpus=1, max_retries=0)(run_job)
-        pending = {task.remote(job): job for job in jobs}
-        while pending:
-            done, _ = ray.wait(list(pending), num_returns=1)
-            job = pending.pop(done[0])
-            try:
-                yield ray.get(done[0])
-            except Exception as e:  # the worker died
-                yield {**_ident(job), "status": "failed", "error": f"{type(e).__name__}: {e}"}
+        for wave in waves:
+            pending = {task.remote(job): job for job in wave}
+            while pending:
+                done, _ = ray.wait(list(pending), num_returns=1)
+                job = pending.pop(done[0])
+                try:
+                    yield ray.get(done[0])
+                except Exception as e:  # the worker died
+                    yield {**_ident(job), "status": "failed", "error": f"{type(e).__name__}: {e}"}
     finally:
         if started:
             ray.shutdown()
