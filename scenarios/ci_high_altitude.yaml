@@ -7,10 +7,13 @@ timeline:
   - {type: gps_outage, t0_s: 60.0, t1_s: 110.0}
 variants: [ekf, ekf_no_vo, ekf_stereo_vo]
 gates:
-  # Regression gates at 2-3x what was measured (seed 3, over the outage: ekf x 1.11, y 3.24, z 0.78 m;
-  # ekf_stereo_vo x 2.99, y 3.08 m; ekf_no_vo x 23.8, y 29.8 m). Tighten as the system improves; never loosen.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 3.0}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 7.0}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 2.0}
-  - {variant: ekf_stereo_vo, window: gps_outage, metric: rmse_horizontal_m, threshold: 9.0}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_horizontal_m, ratio_to: ekf, threshold: 3.0, comparison: min}
+  # Gates on the median over seeds 1, 3, 4 (tests/scenarios/test_ci_scenarios.py), at about 1.3x the medians
+  # that `python -m scenarios.campaign ci_high_altitude --seeds 1,3,4` measured at commit a236c1c (ratio gates at the
+  # median / 1.3): ekf over the outage x 1.48, y 2.23, z 0.41 m; ekf_stereo_vo horizontal
+  # 3.79 m; ekf_no_vo / ekf horizontal 11.8.
+  # Tighten them as the system improves; never loosen them to make a change pass.
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 1.93}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 2.9}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.54}
+  - {variant: ekf_stereo_vo, window: gps_outage, metric: rmse_horizontal_m, threshold: 4.93}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_horizontal_m, ratio_to: ekf, threshold: 9.1, comparison: min}

@@ -7,10 +7,12 @@ timeline:
   - {type: gps_outage, t0_s: 30.0, t1_s: 70.0}
 variants: [ekf, ekf_no_vo]
 gates:
-  # Regression gates at 2-3x what was measured (seed 3, ekf over the outage: x 0.62, y 0.47, z 0.69 m;
-  # ekf_no_vo x 7.2, y 13.7 m). Tighten as the system improves; never loosen.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 1.5}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 1.5}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 1.5}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 5.0, comparison: min}
+  # Gates on the median over seeds 1, 3, 4 (tests/scenarios/test_ci_scenarios.py), at about 1.3x the medians
+  # that `python -m scenarios.campaign ci_low_altitude --seeds 1,3,4` measured at commit a236c1c (ratio gates at the
+  # median / 1.3): ekf over the outage x 0.36, y 0.33, z 0.60 m; ekf_no_vo / ekf x 18.8, y 5.6.
+  # Tighten them as the system improves; never loosen them to make a change pass.
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.47}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.44}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.79}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 14.4, comparison: min}
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}
