@@ -17,11 +17,11 @@ import numpy as np
 from evaluation.align import Alignment
 from evaluation.frames import NavTrack
 from evaluation.gates import Gate, check_gates, load_gates
-from evaluation.metrics import score
+from evaluation.metrics import score, score_paper_truth
 from evaluation.metrics_json import build_metrics, read_metrics_json, variant_entry, write_metrics_json
 from evaluation.plots import write_plots
 from evaluation.report import write_report
-from evaluation.trajectory_io import read_run, write_estimate, write_ground_truth
+from evaluation.trajectory_io import read_paper_truth, read_run, write_estimate, write_ground_truth, write_paper_truth
 from evaluation.visualization import write_rrd
 from measurements import EstimateTrack, RelativePose, StereoFrame, UpdateRecord
 from measurements.config import merge
@@ -49,6 +49,7 @@ def evaluate_run(
     vo_info: Iterable[RelativePose] | None = None,
     features_px: Mapping[float, np.ndarray] | None = None,
     counters: Mapping[str, Mapping[str, int]] | None = None,
+    paper_gt: NavTrack | None = None,
     extra: Mapping[str, Any] | None = None,
     stages_s: Mapping[str, float] | None = None,
     previous: Mapping[str, Any] | None = None,
@@ -67,6 +68,8 @@ def evaluate_run(
     reason. They are recorded as ``variant_errors`` and fail the run (``passed`` false); the others are scored.
     ``alignments`` defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav
     frame). ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
+    ``paper_gt``: the paper's truth (:func:`evaluation.frames.paper_truth_in_nav`); when given, every window
+    also gets ``truth.paper`` (the accuracy keys against it) and ``paper_truth.tum`` is written.
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
     """
     t_start = time.perf_counter()
@@ -78,6 +81,8 @@ def evaluate_run(
         write_ground_truth(out_dir, gt)
         for name, est in estimates.items():
             write_estimate(out_dir, name, est)
+        if paper_gt is not None:
+            write_paper_truth(out_dir, paper_gt)
     variants = {}
     for name, est in estimates.items():
         align = alignments.get(name, "none")
@@ -85,6 +90,10 @@ def evaluate_run(
         entry["timing"].update(timing.get(name, {}))
         if counters is not None and name in counters:
             entry["counters"] = dict(counters[name])
+        if paper_gt is not None:
+            paper = score_paper_truth(est, paper_gt, windows, align)
+            for wname, w in entry["windows"].items():
+                w["truth"] = {"paper": paper[wname]}
         variants[name] = entry
     doc = {**build_metrics(scenario, seed, wall_s, variants, check_gates(variants, gates)), **(extra or {})}
     if previous is not None:
@@ -124,7 +133,7 @@ def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dic
         raise ValueError(f"{run_dir / 'metrics.json'}: no variants to take the windows from")
     windows = {name: (w["t0"], w["t1"]) for name, w in first["windows"].items()}
     if gates is None:
-        keys = ("variant", "window", "metric", "threshold", "comparison", "ratio_to")
+        keys = ("variant", "window", "metric", "threshold", "comparison", "ratio_to", "truth")
         gates = load_gates([{k: g[k] for k in keys if k in g} for g in old["gates"]], "metrics.json gates")
     timing = {name: v["timing"] for name, v in old["variants"].items()}
     gt, estimates = read_run(run_dir)
@@ -139,5 +148,6 @@ def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dic
         gates,
         timing=timing,
         write_trajectories=False,
+        paper_gt=read_paper_truth(run_dir),
         previous=old,
     )

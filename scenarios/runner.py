@@ -17,7 +17,7 @@ import numpy as np
 
 from estimator.config import EkfConfig
 from estimator.configure import configure
-from evaluation.frames import evaluation_origin, gps_fixes_in_nav, ground_truth_in_nav
+from evaluation.frames import evaluation_origin, gps_fixes_in_nav, ground_truth_in_nav, paper_truth_in_nav
 from evaluation.gates import format_gate
 from evaluation.metrics import make_windows
 from evaluation.pipeline import evaluate_run
@@ -108,6 +108,9 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
         nav_origin = (fixes[0].lat_deg, fixes[0].lon_deg, fixes[0].height_m)
     eval_origin, origin_error_m = evaluation_origin(ds.gps, ds.ground_truth, nav_origin, est_cfg.gps.t_bg_m)
     gt_nav = ground_truth_in_nav(ds.ground_truth, eval_origin)
+    paper_gt = None  # the paper's truth needs the receiver's fixes of the outages (mav0/gps0_reference)
+    if len(ds.gps_reference) >= 2 and ds.baro:
+        paper_gt = paper_truth_in_nav(ds.gps_reference, ds.baro, gt_nav, nav_origin, est_cfg.gps.t_bg_m)
     duration = float(ds.ground_truth.t_s[-1])
     windows = make_windows(duration, gps_outages(scenario.sim))
     scored = (*variants, *ext_tracks)
@@ -129,6 +132,7 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
         vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
         frames=results["ekf"].frames if "ekf" in results else None,
         features_px=results["ekf"].features_px if "ekf" in results else None,
+        paper_gt=paper_gt,
         counters={n: r.counters for n, r in results.items()},
         extra={
             "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],

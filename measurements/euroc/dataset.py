@@ -1,8 +1,10 @@
 """EuRoC/ASL-layout dataset folder (DESIGN.md §3): write measurement records, read them back as records.
 
 Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
-``data.csv`` and a ``sensor.yaml``), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
-only when images are written). Timestamps are integer nanoseconds on the one scenario clock.
+``data.csv`` and a ``sensor.yaml``), ``gps0_reference`` (gps0's columns: every fix the receiver made, the
+ones withheld from the estimator during scripted outages included; for scoring against the paper's
+truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png`` only when images are written).
+Timestamps are integer nanoseconds on the one scenario clock.
 Every file is written to a temporary name and renamed (``measurements.io``).
 
 The reader also takes a real EuRoC MAV sequence as published: no ``gps0``/``baro0`` (empty streams), the
@@ -13,7 +15,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -71,7 +73,9 @@ def write_imu(root: Path, samples: Sequence[ImuSample], sensor_yaml: dict[str, A
     _write_yaml(d / "sensor.yaml", sensor_yaml)
 
 
-def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) -> None:
+def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any], folder: str = "gps0") -> None:
+    """``mav0/<folder>/``: ``gps0`` (the fixes the estimator gets) or ``gps0_reference`` (every fix the
+    receiver made, those withheld during scripted outages included: the paper's scoring reference)."""
     t = ns([f.t_s for f in fixes])
     cols = np.array(
         [[f.lat_deg, f.lon_deg, f.height_m, *f.v_ned_m_s, f.h_acc_m, f.v_acc_m] for f in fixes], dtype=float
@@ -83,7 +87,7 @@ def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) 
             f"{ti},{c[0]:.10f},{c[1]:.10f},{c[2]:.4f},{c[3]:.4f},{c[4]:.4f},{c[5]:.4f},"
             f"{c[6]:.4f},{c[7]:.4f},{int(f.num_sats)},{f.speed_acc_m_s:.4f}\n"
         )
-    d = root / "mav0" / "gps0"
+    d = root / "mav0" / folder
     atomic_write_text(d / "data.csv", buf.getvalue())
     _write_yaml(d / "sensor.yaml", sensor_yaml)
 
@@ -150,6 +154,7 @@ class Dataset:
     ideal_vo: list[RelativePose]
     camera_times_s: np.ndarray
     sensor_yaml: dict[str, dict[str, Any]]
+    gps_reference: list[GpsFix] = field(default_factory=list)  # mav0/gps0_reference; for scoring only
 
 
 def read_rows(path: Path, ncols: int, values: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -228,13 +233,11 @@ def read_dataset(root: str | Path) -> Dataset:
     imu = [ImuSample(t / 1e9, r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t.tolist(), imu_d, strict=True)]
 
     gps: list[GpsFix] = []
+    gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
     if (m / "gps0").is_dir():  # absent from a real EuRoC sequence
-        gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
-        gps_t, gps_d = read_rows(m / "gps0" / "data.csv", 11)
-        gps = [  # a non-finite satellite count reads as 0 satellites (the fix is rejected as unhealthy or NaN)
-            GpsFix(t, t + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], _count(r[9]), r[10])
-            for t, r in zip((gps_t / 1e9).tolist(), gps_d, strict=True)
-        ]
+        gps = _read_gps(m / "gps0" / "data.csv", gps_latency)
+    ref_csv = m / "gps0_reference" / "data.csv"  # every fix the receiver made, outages included (scoring only)
+    gps_reference = _read_gps(ref_csv, gps_latency) if ref_csv.is_file() else []
 
     baro: list[BaroSample] = []
     if (m / "baro0").is_dir():
@@ -263,7 +266,17 @@ def read_dataset(root: str | Path) -> Dataset:
 
     cam_csv = m / "cam0" / "data.csv"
     cam_t = read_rows(cam_csv, 2, values=False)[0] / 1e9 if cam_csv.is_file() else np.zeros(0)
-    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors)
+    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors, gps_reference)
+
+
+def _read_gps(path: Path, latency_s: float) -> list[GpsFix]:
+    """GPS fixes of one file; a non-finite satellite count reads as 0 satellites (the fix is rejected as unhealthy
+    or NaN)."""
+    gps_t, gps_d = read_rows(path, 11)
+    return [
+        GpsFix(t, t + latency_s, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], _count(r[9]), r[10])
+        for t, r in zip((gps_t / 1e9).tolist(), gps_d, strict=True)
+    ]
 
 
 def _read_ground_truth(m: Path, sensors: dict[str, dict[str, Any]]) -> GroundTruthTrack | None:
