@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
 import pickle
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +23,8 @@ from sim_world.sensors.ideal_vo import IdealVoModel
 from sim_world.sensors.suite import SensorStreams, simulate_sensors
 from sim_world.spec import SimSpec
 from sim_world.terrain import Terrain
+
+_DIGEST_BYTES = 16  # the flight cache's BLAKE2b digest, first in each entry
 
 
 @dataclass(frozen=True)
@@ -74,15 +78,28 @@ def simulate(spec: SimSpec, *, progress: bool = False, flight_cache: Path | None
 
 
 def _flight(spec: SimSpec, terrain: Terrain, cache: Path | None, progress: bool) -> FlightResult:
+    """The flight from ``cache`` when an entry proves what it holds (its BLAKE2b digest first), else flown now."""
     path = None if cache is None else Path(cache) / f"{spec.mission.name}-{spec.flight_hash()}.pkl"
     if path is not None and path.is_file():
-        try:
-            flight = pickle.loads(path.read_bytes())  # our own cache, content-keyed, written atomically
-            if isinstance(flight, FlightResult):
-                return flight
-        except (pickle.UnpicklingError, EOFError, AttributeError, ValueError):
-            pass  # a damaged entry is flown again and replaced
+        if (flight := _read_flight(path)) is not None:
+            return flight
+        print(f"flight cache: {path}: damaged; flying it again", file=sys.stderr)
     flight = simulate_flight(spec.mission, terrain, physics_rate_hz=spec.physics_rate_hz, progress=progress)
     if path is not None:
-        atomic_write_bytes(path, pickle.dumps(flight, protocol=pickle.HIGHEST_PROTOCOL))
+        body = pickle.dumps(flight, protocol=pickle.HIGHEST_PROTOCOL)
+        atomic_write_bytes(path, _digest(body) + body)
     return flight
+
+
+def _digest(body: bytes) -> bytes:
+    return hashlib.blake2b(body, digest_size=_DIGEST_BYTES).digest()
+
+
+def _read_flight(path: Path) -> FlightResult | None:
+    """The cached flight, or None if the file is cut short, altered or not ours (nothing is unpickled then)."""
+    data = path.read_bytes()
+    digest, body = data[:_DIGEST_BYTES], data[_DIGEST_BYTES:]
+    if len(data) <= _DIGEST_BYTES or digest != _digest(body):
+        return None
+    flight = pickle.loads(body)  # written by _flight above, and its digest matches
+    return flight if isinstance(flight, FlightResult) else None

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import shutil
+
 import numpy as np
 
 from measurements.euroc.dataset import read_dataset
 from sim_world.export import ensure_dataset, main
+from sim_world.simulate import _read_flight
 from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
 
 FILES = ("imu0", "gps0", "gps0_reference", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
@@ -98,3 +101,18 @@ def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
     assert main(["ci_outage", "--out", str(fresh), "--seed", "4", "--no-progress"]) == 0  # flown anew
     for f in FILES:
         assert (root / "mav0" / f / "data.csv").read_bytes() == (fresh / "mav0" / f / "data.csv").read_bytes(), f
+
+
+def test_a_damaged_flight_cache_entry_is_flown_again(tmp_path, capsys) -> None:
+    spec = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3)
+    first, _ = ensure_dataset(spec, tmp_path / "datasets")
+    (flight,) = (tmp_path / "flights").glob("*.pkl")
+    data = bytearray(flight.read_bytes())
+    data[len(data) // 2] ^= 0xFF  # one altered byte in the pickle: never unpickled
+    flight.write_bytes(bytes(data))
+    shutil.rmtree(first)
+    again, sim = ensure_dataset(spec, tmp_path / "datasets")
+    assert sim is not None and "flight cache" in capsys.readouterr().err
+    assert _read_flight(flight) is not None  # replaced by a sound entry
+    for f in FILES:
+        assert (again / "mav0" / f / "data.csv").is_file()
