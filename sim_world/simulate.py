@@ -78,8 +78,9 @@ def simulate(spec: SimSpec, *, progress: bool = False, flight_cache: Path | None
 
 
 def _flight(spec: SimSpec, terrain: Terrain, cache: Path | None, progress: bool) -> FlightResult:
-    """The flight from ``cache`` when an entry proves what it holds (its BLAKE2b digest first), else flown now."""
-    path = None if cache is None else Path(cache) / f"{spec.mission.name}-{spec.flight_hash()}.pkl"
+    """The flight from ``cache`` when an entry proves what it holds (``<mission>-<hash>.flight``: its BLAKE2b digest,
+    then the pickle), else flown now."""
+    path = None if cache is None else Path(cache) / f"{spec.mission.name}-{spec.flight_hash()}.flight"
     if path is not None and path.is_file():
         if (flight := _read_flight(path)) is not None:
             return flight

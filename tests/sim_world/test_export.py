@@ -94,9 +94,9 @@ def test_bad_inputs_are_one_line_exit_2_and_a_bug_exit_3(tmp_path, monkeypatch, 
 def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
     spec4 = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=4)
     ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3), tmp_path / "datasets")
-    (flight,) = (tmp_path / "flights").glob("*.pkl")
+    (flight,) = (tmp_path / "flights").glob("*.flight")
     root, sim = ensure_dataset(spec4, tmp_path / "datasets")  # flies nothing: the seed-3 flight is reused
-    assert list((tmp_path / "flights").glob("*.pkl")) == [flight] and sim is not None
+    assert list((tmp_path / "flights").glob("*.flight")) == [flight] and sim is not None
     fresh = tmp_path / "fresh"
     assert main(["ci_outage", "--out", str(fresh), "--seed", "4", "--no-progress"]) == 0  # flown anew
     for f in FILES:
@@ -106,7 +106,7 @@ def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
 def test_a_damaged_flight_cache_entry_is_flown_again(tmp_path, capsys) -> None:
     spec = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3)
     first, _ = ensure_dataset(spec, tmp_path / "datasets")
-    (flight,) = (tmp_path / "flights").glob("*.pkl")
+    (flight,) = (tmp_path / "flights").glob("*.flight")
     data = bytearray(flight.read_bytes())
     data[len(data) // 2] ^= 0xFF  # one altered byte in the pickle: never unpickled
     flight.write_bytes(bytes(data))
