@@ -1,5 +1,6 @@
 """``python -m estimator.vo.bench [DIR]``: VO frames/s on one core, with a per-stage breakdown; ``--drift``:
-VO-only drift (% of distance) of both configurations on the synthetic sequences.
+VO-only drift (% of distance) of both configurations on the synthetic sequences; ``--prior-leak``: how much
+of a 1 %-biased IMU prior comes out in the VO's answer (vision-only default against the Eq. 8 blend).
 
 Without DIR the frames are synthetic (``estimator.vo.synthetic``) at 10 m and 150 m; with DIR they are read
 from an EuRoC dataset folder (``DIR/mav0/cam0/data/*.png``, ``cam1``, ``cam0/sensor.yaml``).
@@ -18,9 +19,9 @@ import numpy as np
 from estimator.vo.config import VoConfig
 from estimator.vo.euroc_frames import iter_frames
 from estimator.vo.odometry import STAGES, LongRangeStereoVO
-from estimator.vo.synthetic import make_sequence
+from estimator.vo.synthetic import make_sequence, relative_pose
 from estimator.vo.vo_only import run_vo_only
-from measurements import StereoFrame
+from measurements import RelativePose, StereoFrame
 
 
 def time_frames(frames: list[StereoFrame], config: VoConfig) -> dict:
@@ -49,6 +50,42 @@ def drift(altitude_m: float, n_frames: int, config: VoConfig, seed: int = 3) -> 
             "invalid_frames": int((~traj.valid).sum())}  # fmt: skip
 
 
+def prior_leak(
+    altitude_m: float, n_frames: int, config: VoConfig, bias: float = 0.01, sigma_m: float = 0.01, seed: int = 3
+) -> dict:
+    """Fraction of a prior's along-track scale error ``bias`` that the VO's translation takes on.
+
+    The VO runs twice over one synthetic sequence, fed the true relative pose as its prior (stated sigma
+    ``sigma_m`` per axis and 2 mrad; 1 cm is a GPS-aided EKF's velocity sigma over a 0.1 s frame), once exact and once with the translation scaled by 1 + bias; the leak is the mean
+    along-track difference of the two answers over the prior's along-track error. Also the mean reported
+    along-track sigma and the VO's own along-track scale error (exact prior), both of the biased run.
+    """
+    seq = make_sequence(altitude_m, n_frames, seed=seed)
+    cov = np.diag([sigma_m**2] * 3 + [0.002**2] * 3)
+    runs = []
+    for scale in (1.0, 1.0 + bias):
+        vo, outs = LongRangeStereoVO(config), []
+        for k, f in enumerate(seq.frames):
+            T = relative_pose(seq.T_wc, k) if k else None
+            prior = None if T is None else RelativePose(
+                seq.frames[k - 1].t_s, f.t_s, T[:3, :3], scale * T[:3, 3], cov, mode="ideal"
+            )  # fmt: skip
+            outs.append(vo.process(f, prior))
+        runs.append(outs)
+    diff, err, sig, dist = [], [], [], []
+    for k, (a, b) in enumerate(zip(*runs, strict=True)):
+        if a is None or b is None:
+            continue
+        t = relative_pose(seq.T_wc, k)[:3, 3]
+        u = t / np.linalg.norm(t)
+        diff.append(u @ (b.p_c0c1_m - a.p_c0c1_m))
+        err.append(u @ (a.p_c0c1_m - t))
+        sig.append(np.sqrt(u @ b.cov[:3, :3] @ u))
+        dist.append(np.linalg.norm(t))
+    return {"leak": float(np.sum(diff) / (bias * np.sum(dist))), "scale_err_pct": 100 * float(np.sum(err) / np.sum(dist)),
+            "sigma_along_m": float(np.mean(sig)), "frames": len(dist)}  # fmt: skip
+
+
 def _print_timing(label: str, r: dict) -> None:
     parts = ", ".join(f"{k} {100 * v:.0f}%" for k, v in r["stages"].items())
     print(f"{label}: median {r['median_ms']:.1f} ms/frame ({r['hz_median']:.1f} Hz), p90 {r['p90_ms']:.1f} ms; {parts}")
@@ -60,6 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--frames", type=int, default=100, help="frames to time (default 100)")
     ap.add_argument("--static", action="store_true", help="time the static-baseline configuration")
     ap.add_argument("--drift", action="store_true", help="VO-only drift of both configurations, synthetic")
+    ap.add_argument("--prior-leak", action="store_true", help="share of a 1 %% prior bias in the VO's answer")
     args = ap.parse_args(argv)
     if args.frames < 2:
         ap.error(f"--frames must be at least 2, got {args.frames}")
@@ -72,6 +110,15 @@ def main(argv: list[str] | None = None) -> int:
                 name = "long_range" if cfg.long_range else "static"
                 print(f"drift {alt:.0f} m {name}: {r['final_pct']:.2f}% final, {r['max_pct']:.2f}% max of "
                       f"{r['distance_m']:.0f} m ({r['invalid_frames']} frames without VO)")  # fmt: skip
+        return 0
+    if args.prior_leak:
+        for alt in (12.0, 130.0):
+            for blend in (False, True):
+                r = prior_leak(alt, args.frames, VoConfig(prior_in_estimate=blend, reprojection_weight=0.9))
+                name = "Eq. 8 blend (w 0.9)" if blend else "vision only"
+                print(f"prior leak {alt:.0f} m {name}: {100 * r['leak']:.1f}% of the prior's bias, VO scale error "
+                      f"{r['scale_err_pct']:+.2f}%, along-track sigma {100 * r['sigma_along_m']:.1f} cm "
+                      f"({r['frames']} frames)")  # fmt: skip
         return 0
     if args.dataset is not None:
         try:

@@ -50,7 +50,7 @@ class LongRangeStereoVO:
         self.mode = "stereo"
         self.timings_s: dict[str, float] = defaultdict(float)
         self._params = TrackingParams(
-            c.sigma_px, c.huber_k, c.reprojection_weight, c.lm_iterations, c.min_variance_factor
+            c.sigma_px, c.huber_k, c.reprojection_weight, c.lm_iterations, c.min_variance_factor, c.prior_in_estimate
         )
         self._lost = False
         self._prev_left: np.ndarray | None = None

@@ -5,7 +5,13 @@ Each feature contributes the three stereo reprojection rows of Eq. 12 (left u, v
 row is dropped where the stereo match failed), whitened by sigma_px and, where the map point carries a
 covariance, by that covariance mapped into pixels (a deviation from Eq. 8 that lets not-yet-converged
 long-range points constrain rotation without corrupting translation). A Huber kernel bounds outliers.
-The prior term is Eq. 8's (1 - w)||I_imu - (R, t)||^2, whitened by the prior's covariance.
+
+The IMU prior (Sec. 3.5) always starts the optimiser and guides matching (the caller predicts the features
+from it). By default it does not enter the estimate: the returned pose and its covariance are vision-only,
+because the EKF that made the prior fuses the result, and a blended estimate would hand the EKF its own
+prediction back as vision (counted twice, its velocity error becoming the map's scale). The paper's Eq. 8
+blend, (1 - w)||I_imu - (R, t)||^2 whitened by the prior's covariance, is the ablation
+``prior_in_estimate=True``; its covariance is then still the vision term's alone, as the paper reports it.
 """
 
 from __future__ import annotations
@@ -44,9 +50,10 @@ class TrackingResult:
 class TrackingParams:
     sigma_px: float
     huber_k: float
-    reprojection_weight: float  # the paper's w in Eq. 8
+    reprojection_weight: float  # the paper's w in Eq. 8 (used only with prior_in_estimate)
     max_iterations: int
     min_variance_factor: float
+    prior_in_estimate: bool = False  # Eq. 8's blend (ablation); False: vision-only estimate
 
 
 def apply_update(R: np.ndarray, t: np.ndarray, dX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -92,7 +99,8 @@ def track_pose(
     prior: PosePrior | None = None,
     weight_by_point_cov: bool = True,
 ) -> TrackingResult:
-    """Minimise Eq. 8 over the camera-from-map pose, starting from (R0, t0).
+    """Minimise the reprojection error (Eq. 8 with w = 1; the full Eq. 8 with ``params.prior_in_estimate``)
+    over the camera-from-map pose, starting from (R0, t0).
 
     ``P_m`` (N, 3) map points, ``obs`` (N, 3) measured (u_l, v_l, u_r), ``has_right`` (N,) whether u_r is
     valid, ``cov_P_m`` optional (N, 3, 3) point covariances in the map frame. With ``weight_by_point_cov``
@@ -100,6 +108,8 @@ def track_pose(
     covariance enters only the reported pose covariance, as the sandwich H^-1 (J^T S J) H^-1 of that
     unweighted estimator under the true residual covariance S.
     """
+    if not params.prior_in_estimate:
+        prior = None  # vision only: the prior has already given (R0, t0) and the matching
     w = params.reprojection_weight if prior is not None else 1.0
     dof = np.where(has_right, 3, 2)
     L_inv = whitening(cam, P_m @ R0.T + t0, R0, has_right, params.sigma_px, cov_P_m if weight_by_point_cov else None)

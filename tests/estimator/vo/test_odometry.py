@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from estimator.vo import LongRangeStereoVO, VoConfig
+from estimator.vo.bench import prior_leak
 from estimator.vo.synthetic import SyntheticSequence, make_sequence, noisy_prior, relative_pose
 from measurements import so3
 from measurements.config import ConfigError, load
@@ -126,3 +127,15 @@ def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: Synth
     assert {o.mode for o in outs[1:]} == {"long_range"}
     assert dense.map.keyframes[-1].kf_id >= 1.4 * sparse.map.keyframes[-1].kf_id
     assert s["rel_trans"] < 0.05 and 0.5 < s["nees"] < 15.0
+
+
+def test_biased_prior_does_not_leak_into_the_vision_only_answer() -> None:
+    """Sec. 3.5 / issue 11: a prior 1 % too long along track (1 cm sigma, a GPS-aided EKF's) at 130 m. Vision
+    only (default), the VO's translation moves by under 5 % of the prior's error; the Eq. 8 blend (w = 0.9,
+    the ablation) takes on most of it (measured 75 % over 60 frames: ``python -m estimator.vo.bench
+    --prior-leak``) while reporting the same vision-only sigma."""
+    vision = prior_leak(130.0, 20, VoConfig())
+    blend = prior_leak(130.0, 20, VoConfig(prior_in_estimate=True, reprojection_weight=0.9))
+    assert abs(vision["leak"]) < 0.05
+    assert blend["leak"] > 0.4
+    assert blend["sigma_along_m"] < 1.2 * vision["sigma_along_m"]

@@ -1,5 +1,7 @@
 """Motion-only LM (Eq. 8-14) on synthetic 3D points: accuracy, robustness, prior weight, honest covariance."""
 
+import dataclasses
+
 import numpy as np
 
 from estimator.vo.camera import StereoCamera
@@ -31,17 +33,22 @@ def test_recovers_pose_from_perturbed_start_with_outliers() -> None:
     assert res.inliers[15:].mean() > 0.95
 
 
-def test_prior_weight_pulls_towards_prior() -> None:
+def test_prior_weight_pulls_towards_prior_only_in_the_eq8_ablation() -> None:
+    """With ``prior_in_estimate`` (the paper's Eq. 8 blend) the prior pulls the answer; by default the answer is
+    the vision-only one, bit for bit, whatever the prior says."""
     rng = np.random.default_rng(1)
     R, t, P_m, obs = _scene(rng, n=30)
     obs = obs + rng.normal(0, 0.5, obs.shape)
     R_p, t_p = apply_update(R, t, np.array([0.0, 0.0, 0.0, 0.5, 0.0, 0.0]))
     prior = PosePrior(R_p, t_p, np.eye(6) * 1e4)
-    far = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, PARAMS, prior=None)
-    near = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, PARAMS, prior=prior)
+    blend = dataclasses.replace(PARAMS, prior_in_estimate=True)
+    far = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, blend, prior=None)
+    near = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, blend, prior=prior)
     assert np.linalg.norm(prior_residual(near.R_cm, near.t_cm, prior)) < np.linalg.norm(
         prior_residual(far.R_cm, far.t_cm, prior)
     )
+    vision = track_pose(CAM, P_m, obs, np.ones(len(obs), bool), R, t, PARAMS, prior=prior)
+    assert vision.t_cm.tobytes() == far.t_cm.tobytes() and vision.cov.tobytes() == far.cov.tobytes()
 
 
 def test_covariance_is_consistent_monte_carlo() -> None:
