@@ -56,9 +56,10 @@ def prior_leak(
     """Fraction of a prior's along-track scale error ``bias`` that the VO's translation takes on.
 
     The VO runs twice over one synthetic sequence, fed the true relative pose as its prior (stated sigma
-    ``sigma_m`` per axis and 2 mrad; 1 cm is a GPS-aided EKF's velocity sigma over a 0.1 s frame), once exact and once with the translation scaled by 1 + bias; the leak is the mean
-    along-track difference of the two answers over the prior's along-track error. Also the mean reported
-    along-track sigma and the VO's own along-track scale error (exact prior), both of the biased run.
+    ``sigma_m`` per axis and 2 mrad; 1 cm is a GPS-aided EKF's velocity sigma over a 0.1 s frame), once
+    exact and once with the translation scaled by 1 + bias; the leak is the mean along-track difference of
+    the two answers over the prior's along-track error. Also the VO's own along-track scale error (exact
+    prior) and the mean reported along-track sigma (biased run).
     """
     seq = make_sequence(altitude_m, n_frames, seed=seed)
     cov = np.diag([sigma_m**2] * 3 + [0.002**2] * 3)
@@ -82,7 +83,8 @@ def prior_leak(
         err.append(u @ (a.p_c0c1_m - t))
         sig.append(np.sqrt(u @ b.cov[:3, :3] @ u))
         dist.append(np.linalg.norm(t))
-    return {"leak": float(np.sum(diff) / (bias * np.sum(dist))), "scale_err_pct": 100 * float(np.sum(err) / np.sum(dist)),
+    total = float(np.sum(dist))
+    return {"leak": float(np.sum(diff)) / (bias * total), "scale_err_pct": 100 * float(np.sum(err)) / total,
             "sigma_along_m": float(np.mean(sig)), "frames": len(dist)}  # fmt: skip
 
 

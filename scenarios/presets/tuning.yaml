@@ -26,13 +26,10 @@ estimator:
   # ekf over the outage x 17.8 -> 13.7 m, y 3.85 -> 1.37 m.
   gps: {bias_state: true, bias_sigma_m: 1.4, bias_tau_s: 180.0, bias_white_floor_m: 0.3}
 vo:
-  # Eq. 8's w (weight of the reprojection term against the IMU-integral prior). The VO's estimate is then
-  # fused by the EKF that made the prior, so a heavy prior feeds the EKF's own drift back to it
-  # (ci_high_altitude, seed 3, ekf over the outage: x 7.8, y 4.3 m at w = 0.5; x 0.48, y 1.99 m at w = 0.9;
-  # x 1.39, y 0.70 m at w = 0.99). At 120-140 m AGL the VO's translation along the optical axis is set by the
-  # prior (disparity 0.3-0.9 px), so the prior leaks into the map's scale: a 130 s outage at 120-140 m (seed 7)
-  # gave x 9.72, y 5.41 m at w = 0.9 and x 2.84, y 4.64 m at w = 0.99, but the whole gps_outage_500s flight
-  # (seed 7, over [500, 720] s) went the other way: x 13.7, y 1.37 m at w = 0.9; x 26.1, y 6.25 m at 0.99.
-  # Single seeds both; w = 0.9 until a multi-seed sweep says otherwise. The prior still guides matching
-  # (Sec. 3.5) at any w.
+  # The VO's answer is vision-only (issue 11): the IMU prior starts the optimiser and guides matching
+  # (Sec. 3.5) but does not enter the estimate, because this EKF made the prior and fuses the answer.
+  # prior_in_estimate: true is the paper's Eq. 8 blend with weight w = reprojection_weight (an ablation);
+  # `python -m estimator.vo.bench --prior-leak` measures its effect: a 1 %-biased prior (1 cm sigma) comes out
+  # at 75 % in the VO's translation at 130 m with w = 0.9, 0.2 % vision-only.
+  prior_in_estimate: false
   reprojection_weight: 0.9
