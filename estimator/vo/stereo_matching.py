@@ -1,11 +1,13 @@
 """Left-right matching along rectified rows with sub-pixel disparity (Sec. 3.1).
 
-ZNCC over an integer disparity range per feature, then a 1-D Lucas-Kanade refinement along the row.
+ZNCC over an integer disparity range per feature, then a 1-D Lucas-Kanade refinement along the row on the
+right image's cubic B-spline interpolant.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy import ndimage
 
 
 def match_rows(
@@ -71,24 +73,66 @@ def _parabola(score: np.ndarray, best: np.ndarray) -> np.ndarray:
     return np.where(den < -1e-9, 0.5 * (s_m - s_p) / np.where(den < -1e-9, den, -1.0), 0.0)
 
 
+def _bspline3_weights(a: np.ndarray) -> np.ndarray:
+    """Cubic B-spline weights (4, ...) of the taps at -1, 0, 1, 2 for the fraction ``a`` in [0, 1)."""
+    b = a * a
+    c = b * a
+    return np.stack([(1.0 - a) ** 3, 3.0 * c - 6.0 * b + 4.0, -3.0 * c + 3.0 * b + 3.0 * a + 1.0, c]) / 6.0
+
+
+_STRIP_MARGIN_PX = 12  # taps (2) + the largest step (2) + the prefilter's tail (0.27^8 < 3e-5)
+PRESMOOTH_SIGMA_PX = 0.7  # along-row Gaussian on both images before the refinement
+
+
+def _row_strips(img: np.ndarray, rows: np.ndarray, x_c: np.ndarray, half: int, sigma_px: float) -> np.ndarray:
+    """(M, P, 2 half + 1) float rows of ``img`` centred on columns ``x_c``, smoothed along the row."""
+    cols = np.clip(x_c[:, None, None] + np.arange(-half, half + 1), 0, img.shape[1] - 1)
+    strip = img[rows, cols].astype(np.float64)
+    return ndimage.gaussian_filter1d(strip, sigma_px, axis=2, mode="nearest") if sigma_px > 0 else strip
+
+
 def _refine_lk(
-    left: np.ndarray, right: np.ndarray, ui: np.ndarray, vi: np.ndarray, d: np.ndarray, r: int, iterations: int = 3
+    left: np.ndarray,
+    right: np.ndarray,
+    ui: np.ndarray,
+    vi: np.ndarray,
+    d: np.ndarray,
+    r: int,
+    iterations: int = 4,
+    presmooth_px: float = PRESMOOTH_SIGMA_PX,
 ) -> np.ndarray:
-    """1-D Lucas-Kanade along the row: minimise sum (R(u - d + x) - L(u + x) - mean offset)^2 over d."""
-    w = left.shape[1]
+    """1-D Lucas-Kanade along the row: minimise sum (R(u - d + x) - L(u + x) - mean offset)^2 over d.
+
+    Linear interpolation of the raw right image low-passes the patch by an amount that depends on the
+    fractional shift and pulls disparities toward whole pixels (-0.015 to -0.027 px at 0.25 px, + as much at
+    0.75 px on the synthetic texture); at 130 m, where the disparity is 0.3-1 px, that bias becomes the map's
+    scale (Eq. 1, Eq. 4). Here both images are smoothed along the row (Gaussian ``presmooth_px``, the same on
+    both, which leaves the shift unchanged), the right one is interpolated by its cubic B-spline (strips
+    around each feature, prefiltered with ``scipy.ndimage.spline_filter1d``), and the Gauss-Newton step uses
+    the left (template) gradient, so that the right image's noise does not correlate with the gradient (the
+    noise-induced pull toward whole pixels). Measured bias below 0.005 px over 0.1-2 px on shifted texture
+    (tests/estimator/vo/test_stereo_matching.py).
+    """
     offs = np.arange(-r, r + 1)
-    rows = vi[:, None, None] + offs[:, None]  # (M, P, 1)
-    L = left[rows, ui[:, None, None] + offs].astype(np.float32)
+    n_p = len(offs)
+    rows = (vi[:, None] + offs)[:, :, None]  # (M, P, 1)
+    m0 = _STRIP_MARGIN_PX // 2
+    left_strip = _row_strips(left, rows, ui, m0 + r, presmooth_px)
+    cl = ndimage.spline_filter1d(left_strip, order=3, axis=2, mode="mirror")
+    g = 0.5 * (cl[:, :, m0 + 1 : m0 + n_p + 1] - cl[:, :, m0 - 1 : m0 + 2 * r])  # the spline's dL/du at the pixels
+    L = left_strip[:, :, m0 : m0 + n_p]
     L = L - L.mean(axis=(1, 2), keepdims=True)
+    g_norm = np.maximum(np.sum(g * g, axis=(1, 2)), 1e-6)
+    x_c = np.rint(ui - d).astype(int)
+    half = r + _STRIP_MARGIN_PX
+    coef = ndimage.spline_filter1d(_row_strips(right, rows, x_c, half, presmooth_px), order=3, axis=2, mode="mirror")
+    taps = np.arange(-1, n_p + 2)
     for _ in range(iterations):
-        x = ui[:, None, None] - d[:, None, None] + offs  # (M, 1, P) float columns in the right image
-        x0 = np.clip(np.floor(x).astype(int), 0, w - 2)
-        a = (x - x0).astype(np.float32)
-        R0 = right[rows, x0].astype(np.float32)
-        R1 = right[rows, x0 + 1].astype(np.float32)
-        Rv = R0 + a * (R1 - R0)
+        x = ui - d - x_c + half - r  # (M,) strip column of the patch's first pixel
+        x0 = np.clip(np.floor(x).astype(int), 1, 2 * half - n_p - 1)
+        w = _bspline3_weights(x - x0)
+        sub = np.take_along_axis(coef, (x0[:, None] + taps)[:, None, :], axis=2)  # (M, P, P + 3)
+        Rv = sum(w[j][:, None, None] * sub[:, :, j : j + n_p] for j in range(4))
         e = Rv - Rv.mean(axis=(1, 2), keepdims=True) - L
-        g = R1 - R0
-        step = np.sum(g * e, axis=(1, 2)) / np.maximum(np.sum(g * g, axis=(1, 2)), 1e-6)
-        d = d + step  # dR/dd = -g, Gauss-Newton step on d is +sum(g e)/sum(g^2)
+        d = d + np.sum(g * e, axis=(1, 2)) / g_norm  # e(d) ~ e - g dd: Gauss-Newton with the left gradient
     return d

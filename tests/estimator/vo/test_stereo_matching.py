@@ -8,11 +8,13 @@ from estimator.vo.stereo_matching import match_rows
 from estimator.vo.synthetic import ground_texture
 
 
-def _pair(d_true: float):
+def _pair(d_true: float, blur_px: float = 1.0, noise_grey: float = 0.0, seed: int = 0):
     """A band-limited image and its exact sub-pixel shift right(u) = left(u + d) (Fourier shift theorem)."""
-    base = cv2.GaussianBlur(ground_texture(1024, 3).astype(np.float64), (0, 0), 1.0)[:480, :640]
+    base = cv2.GaussianBlur(ground_texture(1024, 3).astype(np.float64), (0, 0), blur_px)[:480, :640]
     shifted = np.real(np.fft.ifft2(np.fft.fft2(base) * np.exp(2j * np.pi * np.fft.fftfreq(640)[None, :] * d_true)))
-    return np.clip(base + 0.5, 0, 255).astype(np.uint8), np.clip(shifted + 0.5, 0, 255).astype(np.uint8)
+    rng = np.random.default_rng(seed)
+    left, right = (np.clip(a + rng.normal(0.0, noise_grey, a.shape) + 0.5, 0, 255) for a in (base, shifted))
+    return left.astype(np.uint8), right.astype(np.uint8)
 
 
 def test_subpixel_disparity_large_and_small() -> None:
@@ -33,3 +35,19 @@ def test_textureless_and_out_of_range_rejected() -> None:
     uv = np.array([[320.0, 240.0], [2.0, 240.0]])
     d = match_rows(left, right, uv, np.array([-1.0, -1.0]), np.array([10.0, 10.0]), 3, 0.8, 2.0)
     assert np.isnan(d).all()  # true disparity outside the search range; patch outside the image
+
+
+def test_subpixel_disparity_is_unbiased_across_fractions() -> None:
+    """No pull toward whole pixels (issue 11, Sec. 3): mean error under 0.005 px at every shift in 0.1-2 px on
+    a sharp texture (0.7 px blur) with 1.5 grey pixel noise; the linear-interpolation LK it replaced gave
+    -0.010 px at 0.25 and 1.25 px, +0.010 px at 0.75 px here (-0.027 / +0.027 px with 0.5 px blur). Precision
+    (std) stays a few hundredths of a pixel."""
+    rng = np.random.default_rng(1)
+    uv = np.column_stack([rng.uniform(40, 600, 400), rng.uniform(20, 460, 400)])
+    for k, d_true in enumerate((0.1, 0.25, 0.4, 0.5, 0.6, 0.75, 0.9, 1.25, 1.6, 2.0)):
+        left, right = _pair(d_true, blur_px=0.7, noise_grey=1.5, seed=k)
+        d = match_rows(left, right, uv, np.full(len(uv), -1.0), np.full(len(uv), 8.0), 3, 0.85, 3.0)
+        found = np.isfinite(d)
+        assert found.mean() > 0.95
+        assert abs(np.mean(d[found]) - d_true) < 0.005, d_true
+        assert np.std(d[found]) < 0.05
