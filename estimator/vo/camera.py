@@ -85,13 +85,21 @@ def residual_jacobian_pose(cam: StereoCamera, P_c: np.ndarray) -> np.ndarray:
     return np.concatenate([D @ skew_P, -D], axis=2)
 
 
-def residual_whitening(S: np.ndarray, has_right: np.ndarray) -> np.ndarray:
+def residual_whitening(S: np.ndarray, has_right: np.ndarray, floor_var: float) -> np.ndarray:
     """(N, 3, 3) L^-1 with L L^T = S, the (u_l, v_l, u_r) residual covariances; where the right match is
-    missing (``has_right`` False) the u_r row is decoupled and zeroed, so it contributes nothing."""
+    missing (``has_right`` False) the u_r row is decoupled and zeroed, so it contributes nothing.
+
+    ``floor_var`` is the pixel-noise variance that every S includes: where rounding has left an S
+    indefinite (a barely-constrained point with a 1e18 m^2 covariance), its eigenvalues are floored there.
+    """
     S = S.copy()
     S[~has_right, 2, :2] = 0.0
     S[~has_right, :2, 2] = 0.0
     S[~has_right, 2, 2] = 1.0
-    L_inv = np.linalg.inv(np.linalg.cholesky(S))
-    L_inv[~has_right, 2, :] = 0.0
+    try:
+        L_inv = np.linalg.inv(np.linalg.cholesky(S))
+    except np.linalg.LinAlgError:
+        ev, V = np.linalg.eigh(0.5 * (S + np.transpose(S, (0, 2, 1))))
+        L_inv = np.transpose(V, (0, 2, 1)) / np.sqrt(np.maximum(ev, floor_var))[:, :, None]
+    L_inv[~has_right, :, 2] = 0.0  # the whitened residual ignores u_r (the decoupled row is then zero too)
     return L_inv

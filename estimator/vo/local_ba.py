@@ -44,7 +44,7 @@ def refine_points(
         P_c0[:, 2] = np.maximum(P_c0[:, 2], 0.1)
         J_X = residual_jacobian_pose(cam, P_c0)
         S += J_X @ pose_cov @ np.transpose(J_X, (0, 2, 1))
-    L_inv = residual_whitening(S, has_right)
+    L_inv = residual_whitening(S, has_right, sigma_px**2)
     H = np.zeros((n, 3, 3))
     for _ in range(max(iterations, 1)):
         P_c = np.einsum("mij,mj->mi", R_cm, P[point_index]) + t_cm

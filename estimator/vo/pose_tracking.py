@@ -84,7 +84,7 @@ def whitening(
         P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
         J = residual_jacobian_point(cam, P_c, R_cm)
         S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
-    return residual_whitening(S, has_right)
+    return residual_whitening(S, has_right, sigma_px**2)
 
 
 def track_pose(

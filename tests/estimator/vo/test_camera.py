@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose
+from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose, residual_whitening
 from estimator.vo.pose_tracking import apply_update
 from measurements import so3
 
@@ -52,3 +52,24 @@ def test_eq13_pose_jacobian_numerical() -> None:
         Rm, tm = apply_update(R, t, -dX)
         num = (_residual(P_m, Rp, tp, m) - _residual(P_m, Rm, tm, m)) / (2 * h)
         np.testing.assert_allclose(J[:, :, k], num, rtol=1e-5, atol=1e-5)
+
+
+def test_residual_whitening_survives_a_rounding_indefinite_covariance() -> None:
+    """A point at the inverse-depth floor (1e18 m^2 along its ray) makes S indefinite by rounding: the
+    whitening floors its eigenvalues at the pixel variance instead of failing, and still drops u_r rows."""
+    rng = np.random.default_rng(0)
+    A = rng.normal(size=(4, 3, 3))
+    S = 0.04 * np.eye(3) + A @ np.transpose(A, (0, 2, 1))
+    u = np.array([0.6, 0.3, 0.74])
+    S_bad = S.copy()
+    S_bad[0] = np.outer(u, u) * 1e18 + np.diag([-0.5, 0.0, 0.0])  # indefinite: what rounding left
+    has_right = np.array([True, True, False, True])
+    for cov, ok in ((S, True), (S_bad, False)):
+        W = residual_whitening(cov, has_right, 0.04)
+        assert np.all(np.isfinite(W)) and np.all(W[2, :, 2] == 0.0)
+        for k in (1, 3):
+            np.testing.assert_allclose(W[k].T @ W[k], np.linalg.inv(cov[k]), rtol=1e-9, atol=1e-12)
+        sub = np.linalg.inv(cov[2, :2, :2])
+        np.testing.assert_allclose(W[2].T @ W[2], np.pad(sub, ((0, 1), (0, 1))), rtol=1e-9, atol=1e-12)
+        if not ok:
+            assert np.linalg.eigvalsh(W[0].T @ W[0]).max() <= 1.0 / 0.04 + 1e-9
