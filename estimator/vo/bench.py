@@ -1,6 +1,7 @@
 """``python -m estimator.vo.bench [DIR]``: VO frames/s on one core, with a per-stage breakdown; ``--drift``:
 VO-only drift (% of distance) of both configurations on the synthetic sequences; ``--prior-leak``: how much
-of a 1 %-biased IMU prior comes out in the VO's answer (vision-only default against the Eq. 8 blend).
+of a 1 %-biased IMU prior comes out in the VO's answer (vision-only default against the Eq. 8 blend);
+``--windowed``: NEES of the accumulated relative pose over windows of 1-300 frames (consistent: 3 each).
 
 Without DIR the frames are synthetic (``estimator.vo.synthetic``) at 10 m and 150 m; with DIR they are read
 from an EuRoC dataset folder (``DIR/mav0/cam0/data/*.png``, ``cam1``, ``cam0/sensor.yaml``).
@@ -19,9 +20,9 @@ import numpy as np
 from estimator.vo.config import VoConfig
 from estimator.vo.euroc_frames import iter_frames
 from estimator.vo.odometry import STAGES, LongRangeStereoVO
-from estimator.vo.synthetic import make_sequence, relative_pose
+from estimator.vo.synthetic import make_sequence, noisy_prior, relative_pose
 from estimator.vo.vo_only import run_vo_only
-from measurements import RelativePose, StereoFrame
+from measurements import RelativePose, StereoFrame, so3
 
 
 def time_frames(frames: list[StereoFrame], config: VoConfig) -> dict:
@@ -88,6 +89,36 @@ def prior_leak(
             "sigma_along_m": float(np.mean(sig)), "frames": len(dist)}  # fmt: skip
 
 
+def windowed_nees(altitude_m: float, n_frames: int, windows: tuple[int, ...], seed: int) -> dict[int, tuple]:
+    """Mean NEES (translation, rotation; 3 each if consistent) of the VO's relative poses chained over each
+    window, against the covariance compounded to first order, on one synthetic sequence (prior: the truth
+    with 1 cm / 2 mrad noise). Windows start every quarter window; returns {window: (nees_t, nees_r, n)}."""
+    seq = make_sequence(altitude_m, n_frames, seed=seed)
+    vo, rng, outs = LongRangeStereoVO(VoConfig()), np.random.default_rng(seed), []
+    for k, f in enumerate(seq.frames):
+        prior = noisy_prior(relative_pose(seq.T_wc, k), seq.frames[k - 1].t_s, f.t_s, 0.01, 0.002, rng) if k else None
+        outs.append(vo.process(f, prior))
+    res = {}
+    for w in (w for w in windows if w < n_frames):
+        nees_t, nees_r = [], []
+        for i in range(0, n_frames - w, max(1, w // 4)):
+            chain = outs[i + 1 : i + w + 1]
+            if any(o is None for o in chain):
+                continue
+            R, p, P = np.eye(3), np.zeros(3), np.zeros((6, 6))
+            for o in chain:  # (p, theta) error with R = R_hat exp(theta), as RelativePose.cov
+                F, G = np.eye(6), np.eye(6)
+                F[:3, 3:], F[3:, 3:], G[:3, :3] = -R @ so3.skew(o.p_c0c1_m), o.R_c0c1.T, R
+                P = F @ P @ F.T + G @ o.cov @ G.T
+                p, R = p + R @ o.p_c0c1_m, R @ o.R_c0c1
+            T = np.linalg.inv(seq.T_wc[i]) @ seq.T_wc[i + w]
+            e_t, e_r = T[:3, 3] - p, so3.log(R.T @ T[:3, :3])
+            nees_t.append(e_t @ np.linalg.solve(P[:3, :3], e_t))
+            nees_r.append(e_r @ np.linalg.solve(P[3:, 3:], e_r))
+        res[w] = (float(np.mean(nees_t)), float(np.mean(nees_r)), len(nees_t))
+    return res
+
+
 def _print_timing(label: str, r: dict) -> None:
     parts = ", ".join(f"{k} {100 * v:.0f}%" for k, v in r["stages"].items())
     print(f"{label}: median {r['median_ms']:.1f} ms/frame ({r['hz_median']:.1f} Hz), p90 {r['p90_ms']:.1f} ms; {parts}")
@@ -100,6 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--static", action="store_true", help="time the static-baseline configuration")
     ap.add_argument("--drift", action="store_true", help="VO-only drift of both configurations, synthetic")
     ap.add_argument("--prior-leak", action="store_true", help="share of a 1 %% prior bias in the VO's answer")
+    ap.add_argument("--windowed", action="store_true", help="windowed NEES at 12 m and 130 m, seeds 1 and 2")
     args = ap.parse_args(argv)
     if args.frames < 2:
         ap.error(f"--frames must be at least 2, got {args.frames}")
@@ -112,6 +144,13 @@ def main(argv: list[str] | None = None) -> int:
                 name = "long_range" if cfg.long_range else "static"
                 print(f"drift {alt:.0f} m {name}: {r['final_pct']:.2f}% final, {r['max_pct']:.2f}% max of "
                       f"{r['distance_m']:.0f} m ({r['invalid_frames']} frames without VO)")  # fmt: skip
+        return 0
+    if args.windowed:
+        for alt in (12.0, 130.0):
+            for seed in (1, 2):
+                r = windowed_nees(alt, args.frames, (1, 10, 30, 100, 300), seed)
+                parts = "; ".join(f"{w}: {t:.2f} / {q:.2f} (n {n})" for w, (t, q, n) in r.items())
+                print(f"windowed NEES translation / rotation {alt:.0f} m seed {seed}: {parts}")
         return 0
     if args.prior_leak:
         for alt in (12.0, 130.0):
