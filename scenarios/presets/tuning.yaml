@@ -30,6 +30,6 @@ vo:
   # (Sec. 3.5) but does not enter the estimate, because this EKF made the prior and fuses the answer.
   # prior_in_estimate: true is the paper's Eq. 8 blend with weight w = reprojection_weight (an ablation);
   # `python -m estimator.vo.bench --prior-leak` measures its effect: a 1 %-biased prior (1 cm sigma) comes out
-  # at 75 % in the VO's translation at 130 m with w = 0.9, 0.2 % vision-only.
+  # at 76 % in the VO's translation at 130 m with w = 0.9, 0.2 % vision-only.
   prior_in_estimate: false
   reprojection_weight: 0.9

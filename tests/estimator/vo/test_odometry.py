@@ -134,7 +134,7 @@ def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: Synth
 def test_biased_prior_does_not_leak_into_the_vision_only_answer() -> None:
     """Sec. 3.5 / issue 11: a prior 1 % too long along track (1 cm sigma, a GPS-aided EKF's) at 130 m. Vision
     only (default), the VO's translation moves by under 5 % of the prior's error; the Eq. 8 blend (w = 0.9,
-    the ablation) takes on most of it (measured 75 % over 60 frames: ``python -m estimator.vo.bench
+    the ablation) takes on most of it (measured 76 % over 60 frames: ``python -m estimator.vo.bench
     --prior-leak``) while reporting the same vision-only sigma."""
     vision = prior_leak(130.0, 20, VoConfig())
     blend = prior_leak(130.0, 20, VoConfig(prior_in_estimate=True, reprojection_weight=0.9))
