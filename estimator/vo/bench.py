@@ -18,11 +18,11 @@ import cv2
 import numpy as np
 
 from estimator.vo.config import VoConfig
-from estimator.vo.euroc_frames import iter_frames
 from estimator.vo.odometry import STAGES, LongRangeStereoVO
 from estimator.vo.synthetic import make_sequence, noisy_prior, relative_pose
 from estimator.vo.vo_only import run_vo_only
 from measurements import RelativePose, StereoFrame, so3
+from measurements.euroc.frames import iter_frames
 
 
 def time_frames(frames: list[StereoFrame], config: VoConfig) -> dict:
