@@ -4,6 +4,7 @@ The nav frame of the paper (Sec. 4) is a local NED tangent plane at the first GP
 in the world ENU tangent plane at the take-off point. Positions go through geodetic coordinates (pymap3d,
 WGS84), so the few-km offset between the two tangent planes is handled exactly; orientations and
 velocities are rotated by ``R_n_w`` = (ENU at the take-off origin) -> (NED at the nav origin).
+:func:`paper_truth_in_nav` builds the paper's own truth (GPS and barometer) for scoring beside the true one.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pymap3d
 
-from measurements import GpsFix, GroundTruthTrack
+from measurements import BaroSample, GpsFix, GroundTruthTrack, atmosphere
 
 
 @dataclass(frozen=True, slots=True)
@@ -86,6 +87,41 @@ def gps_fixes_in_nav(fixes: Sequence[GpsFix], nav_origin: tuple[float, float, fl
     return np.array([f.t_s for f in fixes]), np.column_stack([n, e, d])
 
 
+def paper_truth_in_nav(
+    fixes: Sequence[GpsFix],
+    baro: Sequence[BaroSample],
+    gt: NavTrack,
+    nav_origin: tuple[float, float, float],
+    t_bg_m: Sequence[float],
+    rest_speed_m_s: float = 0.2,
+) -> NavTrack:
+    """The paper's ground truth (Fig. 13 caption: GPS and barometer minus their values at take-off) at the
+    times of ``gt``, for the body (IMU) origin, in the nav frame with origin ``nav_origin`` (the first fix).
+
+    x, y: the receiver's fixes (every one, those withheld in outages included) minus the first fix,
+    interpolated linearly to the times of ``gt``; z: minus the barometer's ISA height above its mean while
+    at rest (the samples before the true speed first exceeds ``rest_speed_m_s``; the first sample if none).
+    The antenna lever arm is removed with the true attitude: p_b = p_g - R_nb t_bg (Eq. 39). Orientation
+    is the true one (the paper's truth has none; only positions are scored against it).
+    """
+    if len(fixes) < 2 or not baro:
+        raise ValueError("paper truth: needs at least two GPS reference fixes and one barometer sample")
+    t_g, p_g = gps_fixes_in_nav(fixes, nav_origin)
+    t_b = np.array([s.t_s for s in baro])
+    h_b = np.asarray(atmosphere.height_m_from_pressure_pa(np.array([s.pressure_pa for s in baro])), float)
+    t = gt.t_s
+    speed = np.linalg.norm(gt.v_n_m_s, axis=1) if gt.v_n_m_s is not None else np.zeros(t.size)
+    moving = np.flatnonzero(speed > rest_speed_m_s)
+    t_move = t[moving[0]] if moving.size else t[-1]
+    at_rest = t_b < t_move
+    h_rest = float(np.mean(h_b[at_rest])) if np.any(at_rest) else float(h_b[0])
+    p_ant = np.column_stack(
+        [np.interp(t, t_g, p_g[:, 0]), np.interp(t, t_g, p_g[:, 1]), -(np.interp(t, t_b, h_b) - h_rest)]
+    )
+    p_b = p_ant - np.einsum("nij,j->ni", gt.R_nb, np.asarray(t_bg_m, float))
+    return NavTrack(t_s=t, p_nb_m=p_b, R_nb=gt.R_nb, v_n_m_s=None)
+
+
 def evaluation_origin(
     fixes: Sequence[GpsFix], gt: GroundTruthTrack, nav_origin: tuple[float, float, float], t_bg_m: Sequence[float]
 ) -> tuple[tuple[float, float, float], np.ndarray]:
@@ -97,7 +133,8 @@ def evaluation_origin(
     take-off, Fig. 13), scores are taken relative to the true take-off position; the first fix's error is
     reported beside them (NED, metres). ``t_bg_m``: the antenna in body FRD.
     """
-    fix = min(fixes, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
+    finite = (f for f in fixes if np.isfinite(f.lat_deg) and np.isfinite(f.lon_deg))  # a NaN row places nothing
+    fix = min(finite, key=lambda f: abs(f.lat_deg - nav_origin[0]) + abs(f.lon_deg - nav_origin[1]))
     i = int(np.argmin(np.abs(gt.t_s - fix.t_s)))
     p_ant_w = gt.p_wb_m[i] + gt.R_wb[i] @ np.asarray(t_bg_m, dtype=float)
     lat, lon, h = pymap3d.enu2geodetic(*p_ant_w, gt.origin_lat_deg, gt.origin_lon_deg, gt.origin_height_m)

@@ -1,7 +1,8 @@
 """``python -m scenarios.run NAME_OR_FILE``: simulate, estimate, score and report in one go.
 
-A thin CLI over :func:`scenarios.runner.run_scenario`. Exit codes (DESIGN.md §3): 0 every gate passes,
-1 a gate failed, 2 bad usage or a bad scenario.
+A thin CLI over :func:`scenarios.runner.run_scenario`. Exit codes (DESIGN.md §3, ``measurements.cli``):
+0 every gate passes, 1 a gate failed, 2 bad usage or a bad scenario (every check runs before the
+simulation), 3 an internal error (one line naming the traceback's log file), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -10,11 +11,22 @@ import argparse
 import sys
 from pathlib import Path
 
+from measurements.cli import (
+    EXIT_GATE_FAILED,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_USAGE,
+    exit_with,
+    guarded,
+)
 from measurements.config import ConfigError
-from scenarios.spec import VARIANTS, load_scenario
-from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
 
-EXIT_OK, EXIT_GATE_FAILED, EXIT_USAGE = 0, 1, 2
+# The heavy modules (simulator, renderer, estimator) are imported inside guarded(), so that a Ctrl-C while they
+# load is the same one line and exit 130.
+
+__all__ = ["EXIT_GATE_FAILED", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_USAGE", "main"]
+PROG = "python -m scenarios.run"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,7 +37,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m scenarios.run", description=__doc__.split("\n")[0])
+    from scenarios.spec import VARIANTS
+
+    p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("scenario", nargs="?", help="a name from scenarios/ (see --list) or a scenario file path")
     p.add_argument("--list", action="store_true", help="list the known scenarios and exit")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
@@ -38,6 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def list_scenarios() -> str:
+    from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
+
     lines = []
     for name in known_scenarios():
         try:
@@ -49,6 +65,13 @@ def list_scenarios() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    return guarded(lambda: _main(argv), PROG)
+
+
+def _main(argv: list[str] | None) -> int:
+    from scenarios.spec import VARIANTS, load_scenario
+    from sim_world.spec import known_scenarios
+
     args = build_parser().parse_args(argv)
     if args.list:
         print(list_scenarios())
@@ -65,10 +88,13 @@ def main(argv: list[str] | None = None) -> int:
             bad = [v for v in variants if v not in allowed]
             if bad or not variants:
                 raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(allowed)}")
+        if args.out is not None and args.out.exists() and not args.out.is_dir():
+            raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE
 
+    from measurements.euroc.dataset import DatasetError
     from scenarios.runner import RunOptions, run_scenario
     from sim_world.render.gl import GLUnavailableError
 
@@ -83,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
                 use_cache=not args.no_cache,
             ),
         )
-    except GLUnavailableError as e:  # the renderer's own message names the packages to install
+    except (GLUnavailableError, DatasetError) as e:  # the GL message names the packages to install
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE
     print(result.summary)
@@ -91,4 +117,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_with(main())

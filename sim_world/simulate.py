@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import hashlib
+import pickle
+import sys
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from measurements import RelativePose, StereoCalibration
+from measurements.io import atomic_write_bytes
 from sim_world.flight import FlightResult, simulate_flight
 from sim_world.render.calibration import make_calibration
 from sim_world.render.config import CameraConfig
@@ -18,6 +23,8 @@ from sim_world.sensors.ideal_vo import IdealVoModel
 from sim_world.sensors.suite import SensorStreams, simulate_sensors
 from sim_world.spec import SimSpec
 from sim_world.terrain import Terrain
+
+_DIGEST_BYTES = 16  # the flight cache's BLAKE2b digest, first in each entry
 
 
 @dataclass(frozen=True)
@@ -47,12 +54,16 @@ def camera_times_s(camera: CameraConfig, duration_s: float, events: tuple = (), 
     return t[keep]
 
 
-def simulate(spec: SimSpec, *, progress: bool = False) -> Simulation:
-    """Fly the mission and run the sensor models (each on its own random stream)."""
+def simulate(spec: SimSpec, *, progress: bool = False, flight_cache: Path | None = None) -> Simulation:
+    """Fly the mission and run the sensor models (each on its own random stream).
+
+    The flight does not depend on the seed (only the sensors' and images' noise do): with ``flight_cache``
+    a folder, it is flown once per mission, terrain and simulator source and read back for other seeds.
+    """
     timing: dict[str, float] = {}
     t0 = time.perf_counter()
     terrain = Terrain(spec.world.terrain)
-    flight = simulate_flight(spec.mission, terrain, physics_rate_hz=spec.physics_rate_hz, progress=progress)
+    flight = _flight(spec, terrain, flight_cache, progress)
     timing["flight_s"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     sensors = simulate_sensors(flight.trace, spec.sensors, spec.timeline, spec.seed)
@@ -64,3 +75,31 @@ def simulate(spec: SimSpec, *, progress: bool = False) -> Simulation:
     duration_s = float(flight.trace.t_s[-1])
     times = camera_times_s(spec.camera, duration_s, spec.timeline, spec.seed)
     return Simulation(spec, terrain, flight, sensors, ideal_vo, calib, times, timing)
+
+
+def _flight(spec: SimSpec, terrain: Terrain, cache: Path | None, progress: bool) -> FlightResult:
+    """The flight from ``cache`` when an entry proves what it holds (its BLAKE2b digest first), else flown now."""
+    path = None if cache is None else Path(cache) / f"{spec.mission.name}-{spec.flight_hash()}.pkl"
+    if path is not None and path.is_file():
+        if (flight := _read_flight(path)) is not None:
+            return flight
+        print(f"flight cache: {path}: damaged; flying it again", file=sys.stderr)
+    flight = simulate_flight(spec.mission, terrain, physics_rate_hz=spec.physics_rate_hz, progress=progress)
+    if path is not None:
+        body = pickle.dumps(flight, protocol=pickle.HIGHEST_PROTOCOL)
+        atomic_write_bytes(path, _digest(body) + body)
+    return flight
+
+
+def _digest(body: bytes) -> bytes:
+    return hashlib.blake2b(body, digest_size=_DIGEST_BYTES).digest()
+
+
+def _read_flight(path: Path) -> FlightResult | None:
+    """The cached flight, or None if the file is cut short, altered or not ours (nothing is unpickled then)."""
+    data = path.read_bytes()
+    digest, body = data[:_DIGEST_BYTES], data[_DIGEST_BYTES:]
+    if len(data) <= _DIGEST_BYTES or digest != _digest(body):
+        return None
+    flight = pickle.loads(body)  # written by _flight above, and its digest matches
+    return flight if isinstance(flight, FlightResult) else None

@@ -1,8 +1,10 @@
 """EuRoC/ASL-layout dataset folder (DESIGN.md §3): write measurement records, read them back as records.
 
 Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
-``data.csv`` and a ``sensor.yaml``), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png``
-only when images are written). Timestamps are integer nanoseconds on the one scenario clock.
+``data.csv`` and a ``sensor.yaml``), ``gps0_reference`` (gps0's columns: every fix the receiver made, the
+ones withheld from the estimator during scripted outages included; for scoring against the paper's
+truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png`` only when images are written).
+Timestamps are integer nanoseconds on the one scenario clock.
 Every file is written to a temporary name and renamed (``measurements.io``).
 
 The reader also takes a real EuRoC MAV sequence as published: no ``gps0``/``baro0`` (empty streams), the
@@ -13,7 +15,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -71,7 +73,9 @@ def write_imu(root: Path, samples: Sequence[ImuSample], sensor_yaml: dict[str, A
     _write_yaml(d / "sensor.yaml", sensor_yaml)
 
 
-def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) -> None:
+def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any], folder: str = "gps0") -> None:
+    """``mav0/<folder>/``: ``gps0`` (the fixes the estimator gets) or ``gps0_reference`` (every fix the
+    receiver made, those withheld during scripted outages included: the paper's scoring reference)."""
     t = ns([f.t_s for f in fixes])
     cols = np.array(
         [[f.lat_deg, f.lon_deg, f.height_m, *f.v_ned_m_s, f.h_acc_m, f.v_acc_m] for f in fixes], dtype=float
@@ -83,7 +87,7 @@ def write_gps(root: Path, fixes: Sequence[GpsFix], sensor_yaml: dict[str, Any]) 
             f"{ti},{c[0]:.10f},{c[1]:.10f},{c[2]:.4f},{c[3]:.4f},{c[4]:.4f},{c[5]:.4f},"
             f"{c[6]:.4f},{c[7]:.4f},{int(f.num_sats)},{f.speed_acc_m_s:.4f}\n"
         )
-    d = root / "mav0" / "gps0"
+    d = root / "mav0" / folder
     atomic_write_text(d / "data.csv", buf.getvalue())
     _write_yaml(d / "sensor.yaml", sensor_yaml)
 
@@ -150,24 +154,65 @@ class Dataset:
     ideal_vo: list[RelativePose]
     camera_times_s: np.ndarray
     sensor_yaml: dict[str, dict[str, Any]]
+    gps_reference: list[GpsFix] = field(default_factory=list)  # mav0/gps0_reference; for scoring only
 
 
-def _load_csv(path: Path, ncols: int) -> np.ndarray:
+def read_rows(path: Path, ncols: int, values: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """A sensor CSV's rows: integer-exact timestamps [ns] (first column) and every column as float (N, ncols;
+    (N, 0) when not ``values``: a camera index, whose second column is a file name).
+
+    Checks every row before any is used: a missing or non-text file, a row with the wrong number of columns
+    (a file cut mid-line) or a cell that is not a number is a ``DatasetError`` naming file and line. NaN cells
+    are numbers here: the estimator rejects and counts those records.
+    """
     if not path.is_file():
         raise DatasetError(f"{path}: missing")
-    data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, dtype=float)
-    if data.size == 0:
-        return np.zeros((0, ncols))
-    if data.shape[1] != ncols:
-        raise DatasetError(f"{path}: expected {ncols} columns, found {data.shape[1]}")
-    return data
+    try:
+        text = path.read_text()
+    except UnicodeDecodeError:
+        raise DatasetError(f"{path}: not a text (CSV) file") from None
+    numbered = [(i, ln) for i, ln in enumerate(text.splitlines(), 1) if ln.strip() and ln[0] != "#"]
+    if text and not text.endswith("\n"):  # every writer ends its rows with a newline; a cut may end mid-number
+        raise DatasetError(
+            f"{path}:{text.count(chr(10)) + 1}: the last row has no line end: the file is cut short?"
+            " (end it with a newline if the row is complete)"
+        )
+    for i, ln in numbered:
+        if ln.count(",") != ncols - 1:
+            cut = " (the file ends mid-row: cut short?)" if i == numbered[-1][0] else ""
+            raise DatasetError(f"{path}:{i}: expected {ncols} columns, found {ln.count(',') + 1}{cut}")
+    lines = [ln for _, ln in numbered]
+    try:
+        t_ns = np.array([int(ln.split(",", 1)[0]) for ln in lines], dtype=np.int64)
+        if not values:
+            return t_ns, np.zeros((len(lines), 0))
+        data = np.loadtxt(lines, delimiter=",", ndmin=2, dtype=float) if lines else np.zeros((0, ncols))
+    except ValueError:
+        raise DatasetError(_first_bad_cell(path, numbered)) from None
+    return t_ns, data.reshape(-1, ncols)
 
 
-def _t_s(path: Path) -> np.ndarray:
-    """Integer-exact timestamps (first column) in seconds."""
-    with path.open() as f:
-        t_ns = [int(line.split(",", 1)[0]) for line in f if line.strip() and not line.startswith("#")]
-    return np.asarray(t_ns, dtype=np.int64) / 1e9
+def _first_bad_cell(path: Path, numbered: list[tuple[int, str]]) -> str:
+    """Where a CSV holds a cell that is not a number (the slow search, on error only)."""
+    for i, ln in numbered:
+        cells = ln.split(",")
+        if not _is_number(cells[0], int):
+            return f"{path}:{i}: the timestamp {cells[0][:30]!r} is not an integer [ns]"
+        if (bad := next((c for c in cells[1:] if not _is_number(c, float)), None)) is not None:
+            return f"{path}:{i}: {bad[:30]!r} is not a number"
+    return f"{path}: unreadable rows"
+
+
+def _count(value: float) -> int:
+    return int(value) if np.isfinite(value) else 0
+
+
+def _is_number(text: str, kind: type) -> bool:
+    try:
+        kind(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _yaml(path: Path) -> dict[str, Any]:
@@ -184,26 +229,23 @@ def read_dataset(root: str | Path) -> Dataset:
         raise DatasetError(f"{root}: not a dataset folder (no mav0/)")
     sensors = {d.name: _yaml(d / "sensor.yaml") for d in sorted(m.iterdir()) if d.is_dir()}
 
-    imu_d = _load_csv(m / "imu0" / "data.csv", 7)
-    imu_t = _t_s(m / "imu0" / "data.csv")
-    imu = [ImuSample(float(t), r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t, imu_d, strict=True)]
+    imu_t, imu_d = read_rows(m / "imu0" / "data.csv", 7)
+    imu = [ImuSample(t / 1e9, r[1:4].copy(), r[4:7].copy()) for t, r in zip(imu_t.tolist(), imu_d, strict=True)]
 
     gps: list[GpsFix] = []
+    gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
     if (m / "gps0").is_dir():  # absent from a real EuRoC sequence
-        gps_latency = float(sensors.get("gps0", {}).get("latency_s", 0.0))
-        gps_d = _load_csv(m / "gps0" / "data.csv", 11)
-        gps_t = _t_s(m / "gps0" / "data.csv")
-        gps = [
-            GpsFix(float(t), float(t) + gps_latency, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], int(r[9]), r[10])
-            for t, r in zip(gps_t, gps_d, strict=True)
-        ]
+        gps = _read_gps(m / "gps0" / "data.csv", gps_latency)
+    ref_csv = m / "gps0_reference" / "data.csv"  # every fix the receiver made, outages included (scoring only)
+    gps_reference = _read_gps(ref_csv, gps_latency) if ref_csv.is_file() else []
 
     baro: list[BaroSample] = []
     if (m / "baro0").is_dir():
         baro_latency = float(sensors.get("baro0", {}).get("latency_s", 0.0))
-        baro_d = _load_csv(m / "baro0" / "data.csv", 3)
-        baro_t = _t_s(m / "baro0" / "data.csv")
-        baro = [BaroSample(float(t), float(t) + baro_latency, r[1], r[2]) for t, r in zip(baro_t, baro_d, strict=True)]
+        baro_t, baro_d = read_rows(m / "baro0" / "data.csv", 3)
+        baro = [
+            BaroSample(t, t + baro_latency, r[1], r[2]) for t, r in zip((baro_t / 1e9).tolist(), baro_d, strict=True)
+        ]
 
     gt = _read_ground_truth(m, sensors)
 
@@ -212,23 +254,29 @@ def read_dataset(root: str | Path) -> Dataset:
     if vo_path.is_file():
         vo_latency = float(sensors.get("ideal_vo0", {}).get("latency_s", 0.0))
         iu = np.triu_indices(6)
-        with vo_path.open() as f:
-            for line in f:
-                if line.startswith("#") or not line.strip():
-                    continue
-                parts = line.strip().split(",")
-                t0, t1 = int(parts[0]) / 1e9, int(parts[1]) / 1e9
-                v = np.array(parts[2:], dtype=float)
-                cov = np.zeros((6, 6))
-                cov[iu] = v[7:]
-                cov = cov + np.triu(cov, 1).T
-                ideal_vo.append(
-                    RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + vo_latency, mode="ideal")
-                )
+        vo_t, vo_d = read_rows(vo_path, 2 + 3 + 4 + 21)
+        for t_from_ns, row in zip(vo_t.tolist(), vo_d, strict=True):
+            t0, t1, v = t_from_ns / 1e9, int(row[1]) / 1e9, row[2:]  # t_to [ns] < 2**53: exact as a float
+            cov = np.zeros((6, 6))
+            cov[iu] = v[7:]
+            cov = cov + np.triu(cov, 1).T
+            ideal_vo.append(
+                RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + vo_latency, mode="ideal")
+            )
 
     cam_csv = m / "cam0" / "data.csv"
-    cam_t = _t_s(cam_csv) if cam_csv.is_file() else np.zeros(0)
-    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors)
+    cam_t = read_rows(cam_csv, 2, values=False)[0] / 1e9 if cam_csv.is_file() else np.zeros(0)
+    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors, gps_reference)
+
+
+def _read_gps(path: Path, latency_s: float) -> list[GpsFix]:
+    """GPS fixes of one file; a non-finite satellite count reads as 0 satellites (the fix is rejected as unhealthy
+    or NaN)."""
+    gps_t, gps_d = read_rows(path, 11)
+    return [
+        GpsFix(t, t + latency_s, r[1], r[2], r[3], r[4:7].copy(), r[7], r[8], _count(r[9]), r[10])
+        for t, r in zip((gps_t / 1e9).tolist(), gps_d, strict=True)
+    ]
 
 
 def _read_ground_truth(m: Path, sensors: dict[str, dict[str, Any]]) -> GroundTruthTrack | None:
@@ -237,13 +285,13 @@ def _read_ground_truth(m: Path, sensors: dict[str, dict[str, Any]]) -> GroundTru
     if not gt_path.is_file():
         return None
     ncols = 17 if _n_columns(gt_path) == 17 else 23
-    g = _load_csv(gt_path, ncols)
+    gt_t, g = read_rows(gt_path, ncols)
     if ncols == 17:
         g = np.column_stack([g, np.full((len(g), 6), np.nan)])
     q_xyzw = np.column_stack([g[:, 5:8], g[:, 4]])
     origin = sensors.get("state_groundtruth_estimate0", {}).get("origin", {})
     return GroundTruthTrack(
-        t_s=_t_s(gt_path),
+        t_s=gt_t / 1e9,
         p_wb_m=g[:, 1:4],
         R_wb=so3.R_from_quat_xyzw(q_xyzw).reshape(-1, 3, 3),
         v_w_m_s=g[:, 8:11],

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import shutil
+
 import numpy as np
 
 from measurements.euroc.dataset import read_dataset
 from sim_world.export import ensure_dataset, main
+from sim_world.simulate import _read_flight
 from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
 
-FILES = ("imu0", "gps0", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
+FILES = ("imu0", "gps0", "gps0_reference", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
 
 
 def _export(tmp_path, name: str, seed: int):
@@ -40,6 +43,20 @@ def test_dataset_layout_and_sensor_yaml(tmp_path) -> None:
     assert 1.0 / np.median(np.diff(ds.ground_truth.t_s)) >= 200.0
 
 
+def test_outage_fixes_are_withheld_from_gps0_and_kept_in_gps0_reference(tmp_path) -> None:
+    out = tmp_path / "outage"
+    assert main(["ci_outage", "--out", str(out), "--no-progress"]) == 0  # GPS lost over [50, 90) s
+    ds = read_dataset(out)
+    t = np.array([f.t_s for f in ds.gps])
+    t_ref = np.array([f.t_s for f in ds.gps_reference])
+    assert not np.any((t >= 50.0) & (t < 90.0))
+    assert np.count_nonzero((t_ref >= 50.0) & (t_ref < 90.0)) == 160  # 40 s at 4 Hz
+    outside = np.isin(t_ref, t)
+    assert np.array_equal(t_ref[outside], t)  # the same fixes outside the outage
+    assert [f.lat_deg for f in ds.gps] == [f.lat_deg for f, o in zip(ds.gps_reference, outside, strict=True) if o]
+    assert ds.sensor_yaml["gps0_reference"]["sensor_type"] == "gps_reference"
+
+
 def test_cache_hit_and_miss(tmp_path) -> None:
     spec = load_sim_spec(read_scenario_file(find_scenario("ci_low_altitude")))
     root, sim = ensure_dataset(spec, tmp_path)
@@ -48,3 +65,54 @@ def test_cache_hit_and_miss(tmp_path) -> None:
     assert again == root and sim2 is None
     other, sim3 = ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_low_altitude")), seed=9), tmp_path)
     assert other != root and sim3 is not None
+
+
+def test_bad_inputs_are_one_line_exit_2_and_a_bug_exit_3(tmp_path, monkeypatch, capsys) -> None:
+    import sim_world.export
+
+    binary, existing = tmp_path / "bin.yaml", tmp_path / "file"
+    binary.write_bytes(bytes(range(256)))
+    existing.write_text("")
+    for argv, message in (
+        ([str(binary), "--out", str(tmp_path / "o")], "not a text (UTF-8) file"),
+        (["ci_low_altitude", "--out", str(existing)], "is an existing file"),
+        (["a" * 5000, "--out", str(tmp_path / "o")], "unknown scenario"),
+    ):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert message in err and len(err.strip().splitlines()) == 1, err
+
+    def broken(spec, progress=False, **_):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(sim_world.export, "simulate", broken)
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    assert main(["ci_low_altitude", "--out", str(tmp_path / "o"), "--no-progress"]) == 3
+    assert "internal error: RuntimeError: boom (traceback in" in capsys.readouterr().err
+
+
+def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
+    spec4 = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=4)
+    ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3), tmp_path / "datasets")
+    (flight,) = (tmp_path / "flights").glob("*.pkl")
+    root, sim = ensure_dataset(spec4, tmp_path / "datasets")  # flies nothing: the seed-3 flight is reused
+    assert list((tmp_path / "flights").glob("*.pkl")) == [flight] and sim is not None
+    fresh = tmp_path / "fresh"
+    assert main(["ci_outage", "--out", str(fresh), "--seed", "4", "--no-progress"]) == 0  # flown anew
+    for f in FILES:
+        assert (root / "mav0" / f / "data.csv").read_bytes() == (fresh / "mav0" / f / "data.csv").read_bytes(), f
+
+
+def test_a_damaged_flight_cache_entry_is_flown_again(tmp_path, capsys) -> None:
+    spec = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3)
+    first, _ = ensure_dataset(spec, tmp_path / "datasets")
+    (flight,) = (tmp_path / "flights").glob("*.pkl")
+    data = bytearray(flight.read_bytes())
+    data[len(data) // 2] ^= 0xFF  # one altered byte in the pickle: never unpickled
+    flight.write_bytes(bytes(data))
+    shutil.rmtree(first)
+    again, sim = ensure_dataset(spec, tmp_path / "datasets")
+    assert sim is not None and "flight cache" in capsys.readouterr().err
+    assert _read_flight(flight) is not None  # replaced by a sound entry
+    for f in FILES:
+        assert (again / "mav0" / f / "data.csv").is_file()
