@@ -10,6 +10,11 @@ Datasets are cached by a hash of everything that made them (resolved scenario, s
 
 from __future__ import annotations
 
+if __name__ == "__main__":  # a Ctrl-C while the simulator's modules load: the one line and 130, no traceback
+    from measurements.cli import exit_quietly_on_interrupt
+
+    exit_quietly_on_interrupt("python -m sim_world.export")
+
 import argparse
 import os
 import shutil

@@ -68,6 +68,8 @@ def test_measurements_imports_only_numpy() -> None:
         "re",  # measurements/paths.py: the safe-name pattern
         "sys",  # measurements/cli.py: stderr, and the one line instead of a traceback
         "atexit",
+        "signal",  # measurements/cli.py: Ctrl-C while a CLI loads
+        "threading",
         "time",
         "traceback",
     }

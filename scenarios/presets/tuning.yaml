@@ -29,10 +29,12 @@ estimator:
   # ekf over the outage x 17.8 -> 13.7 m, y 3.85 -> 1.37 m.
   gps: {bias_state: true, bias_sigma_m: 1.4, bias_tau_s: 180.0, bias_white_floor_m: 0.3}
 vo:
-  # The VO's answer is vision-only (issue 11): the IMU prior starts the optimiser and guides matching
-  # (Sec. 3.5) but does not enter the estimate, because this EKF made the prior and fuses the answer.
-  # prior_in_estimate: true is the paper's Eq. 8 blend with weight w = reprojection_weight (an ablation);
-  # `python -m estimator.vo.bench --prior-leak` measures its effect: a 1 %-biased prior (1 cm sigma) comes out
-  # at 76 % in the VO's translation at 130 m with w = 0.9, 0.2 % vision-only.
-  prior_in_estimate: false
+  # prior_in_estimate: the paper's Eq. 8 blend (w = reprojection_weight) stays on for the scenarios until the
+  # VO's correlated errors are fused as such (issue 11, Sec. 2): with the vision-only answer (false, the
+  # library default) and per-frame white fusion, gps_outage_500s seed 7 gave ekf x/y 25.70/2.79 m over the
+  # outage against 11.02/1.11 m with the blend (`python -m scenarios.run gps_outage_500s`, new matcher; one
+  # seed, so a pointer, not a decision), and the ci_* medians of 3 seeds missed two of their gates
+  # (`python -m pytest tests/scenarios/test_ci_scenarios.py`). The blend's cost: a 1 %-biased prior comes out
+  # at 76 % in the VO's translation at 130 m, 0.2 % vision-only (`python -m estimator.vo.bench --prior-leak`).
+  prior_in_estimate: true
   reprojection_weight: 0.9

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
+import pytest
 
+from measurements.cli import EXIT_INTERRUPTED
 from measurements.euroc.dataset import read_dataset
 from sim_world.export import ensure_dataset, main
 from sim_world.simulate import _read_flight
@@ -116,3 +123,20 @@ def test_a_damaged_flight_cache_entry_is_flown_again(tmp_path, capsys) -> None:
     assert _read_flight(flight) is not None  # replaced by a sound entry
     for f in FILES:
         assert (again / "mav0" / f / "data.csv").is_file()
+
+
+@pytest.mark.parametrize("after_s", [0.6, 1.5])
+def test_ctrl_c_while_the_export_loads_is_one_line_and_130(tmp_path, after_s: float) -> None:
+    """The simulator's modules take a second or two to import: a Ctrl-C then is the one line, not a traceback."""
+    root = Path(__file__).resolve().parents[2]
+    p = subprocess.Popen(
+        [sys.executable, "-m", "sim_world.export", "ci_outage", "--out", str(tmp_path / "ds"), "--no-progress"],
+        cwd=root,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(after_s)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == EXIT_INTERRUPTED and err.strip() == "python -m sim_world.export: interrupted", err
+    assert not (tmp_path / "ds").exists()
