@@ -29,6 +29,12 @@ class VoConfig:
     search_radius_px: float = field(default=25.0, metadata=_r(1.0, None))  # guided search around the prediction
     stereo_patch_radius_px: int = field(default=3, metadata=_r(1, 10))
     max_disparity_px: float = field(default=64.0, metadata=_r(1.0, 300.0))
+    # Sub-pixel disparity (stereo_matching.py): "linear" interpolation pulls disparities toward whole pixels
+    # (~0.01-0.03 px, i.e. ~0.7 % scale at 130 m on synthetic frames); "bspline" is unbiased there (< 0.005 px) but
+    # moved the ci_outage ekf y median of seeds 1, 3, 4 from 0.73 to 1.04 m (x 0.56 -> 0.28 m) with the Eq. 8
+    # blend, past its gate: left for a campaign to decide (`python -m scenarios.campaign ci_outage --seeds 1,3,4
+    # --sweep vo.subpixel=linear,bspline`).
+    subpixel: str = field(default="linear", metadata={"choices": ("linear", "bspline")})
     stereo_search_margin_px: float = field(default=3.0, metadata=_r(0.5, 50.0))  # around a tracked point's disparity
     min_zncc: float = field(default=0.85, metadata=_r(-1.0, 1.0))
     min_texture_grey: float = field(default=3.0, metadata=_r(0.0, None))

@@ -180,8 +180,9 @@ class LongRangeStereoVO:
             d_lo = np.clip(d_pred - margin, -2.0, c.max_disparity_px)
             d_hi = np.clip(d_pred + margin, 0.0, c.max_disparity_px)
             disparity = match_rows(
-                frame.left, frame.right, uv, d_lo, d_hi, c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey
-            )
+                frame.left, frame.right, uv, d_lo, d_hi, c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey,
+                c.subpixel,
+            )  # fmt: skip
         has_right = np.isfinite(disparity)
         return idx, np.column_stack([uv, uv[:, 0] - np.nan_to_num(disparity)]), has_right, disparity
 
@@ -268,7 +269,7 @@ class LongRangeStereoVO:
         with self._timer("stereo_matching"):
             d = match_rows(
                 frame.left, frame.right, new_uv, np.full(len(new_uv), -1.0), np.full(len(new_uv), c.max_disparity_px),
-                c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey,
+                c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey, c.subpixel,
             )  # fmt: skip
         with self._timer("mapping"):
             new = self._add_landmarks(cam, T_mc, cov_X, kf_id, new_uv, d, initial)

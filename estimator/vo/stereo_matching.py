@@ -1,7 +1,7 @@
 """Left-right matching along rectified rows with sub-pixel disparity (Sec. 3.1).
 
-ZNCC over an integer disparity range per feature, then a 1-D Lucas-Kanade refinement along the row on the
-right image's cubic B-spline interpolant.
+ZNCC over an integer disparity range per feature, then a 1-D Lucas-Kanade refinement along the row, on the
+right image interpolated linearly (``subpixel="linear"``, the default) or by its cubic B-spline (``"bspline"``).
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ def match_rows(
     patch_radius_px: int,
     min_zncc: float,
     min_texture: float,
+    subpixel: str = "linear",
 ) -> np.ndarray:
     """Disparity d = u_l - u_r (N,) of left features ``uv`` (N, 2), searched in [d_min, d_max] per feature.
 
@@ -58,7 +59,7 @@ def match_rows(
     good = (score[m, best] >= min_zncc) & (l_norm / np.sqrt(L.shape[1]) >= min_texture)
     good &= (best > 0) & (best < (d_hi - d_lo))
     d_sub = (d[m, best] + _parabola(score, best)).astype(float)
-    d_sub = _refine_lk(left, right, ui, vi, d_sub, r)
+    d_sub = SUBPIXEL[subpixel](left, right, ui, vi, d_sub, r)
     good &= np.abs(d_sub - d[m, best]) < 1.0
     out[idx[good]] = d_sub[good]
     return out
@@ -91,7 +92,7 @@ def _row_strips(img: np.ndarray, rows: np.ndarray, x_c: np.ndarray, half: int, s
     return ndimage.gaussian_filter1d(strip, sigma_px, axis=2, mode="nearest") if sigma_px > 0 else strip
 
 
-def _refine_lk(
+def _refine_bspline(
     left: np.ndarray,
     right: np.ndarray,
     ui: np.ndarray,
@@ -136,3 +137,31 @@ def _refine_lk(
         e = Rv - Rv.mean(axis=(1, 2), keepdims=True) - L
         d = d + np.sum(g * e, axis=(1, 2)) / g_norm  # e(d) ~ e - g dd: Gauss-Newton with the left gradient
     return d
+
+
+def _refine_linear(
+    left: np.ndarray, right: np.ndarray, ui: np.ndarray, vi: np.ndarray, d: np.ndarray, r: int, iterations: int = 3
+) -> np.ndarray:
+    """1-D Lucas-Kanade along the row: minimise sum (R(u - d + x) - L(u + x) - mean offset)^2 over d, with the
+    right image linearly interpolated (pulls disparities toward whole pixels by up to ~0.01-0.03 px, see
+    :func:`_refine_bspline`)."""
+    w = left.shape[1]
+    offs = np.arange(-r, r + 1)
+    rows = vi[:, None, None] + offs[:, None]  # (M, P, 1)
+    L = left[rows, ui[:, None, None] + offs].astype(np.float32)
+    L = L - L.mean(axis=(1, 2), keepdims=True)
+    for _ in range(iterations):
+        x = ui[:, None, None] - d[:, None, None] + offs  # (M, 1, P) float columns in the right image
+        x0 = np.clip(np.floor(x).astype(int), 0, w - 2)
+        a = (x - x0).astype(np.float32)
+        R0 = right[rows, x0].astype(np.float32)
+        R1 = right[rows, x0 + 1].astype(np.float32)
+        Rv = R0 + a * (R1 - R0)
+        e = Rv - Rv.mean(axis=(1, 2), keepdims=True) - L
+        g = R1 - R0
+        step = np.sum(g * e, axis=(1, 2)) / np.maximum(np.sum(g * g, axis=(1, 2)), 1e-6)
+        d = d + step  # dR/dd = -g, Gauss-Newton step on d is +sum(g e)/sum(g^2)
+    return d
+
+
+SUBPIXEL = {"linear": _refine_linear, "bspline": _refine_bspline}  # VoConfig.subpixel

@@ -60,9 +60,7 @@ def test_high_altitude_long_range_accuracy_and_beats_static(high_sequence: Synth
     assert {o.mode for o in outs[1:]} == {"long_range"}
     assert outs[-1].counts["map_points"] > 50  # candidates converged or were triangulated into the map
     assert lr["rel_trans"] < 0.05 and lr["rot_deg"] < 0.05
-    # 0.40 since the unbiased sub-pixel disparity (issue 11): errors shrank, the per-frame covariance did not
-    # (it adds the two frames' tracking covariances as independent; windowed consistency is issue 11 Sec. 2)
-    assert 0.3 < lr["nees"] < 15.0
+    assert 0.5 < lr["nees"] < 15.0
     assert lr["rel_trans"] < 0.7 * st["rel_trans"]
 
 
@@ -128,7 +126,7 @@ def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: Synth
     sparse, _, _ = _run(high_sequence, VoConfig(long_range_keyframe_parallax=0.03))
     assert {o.mode for o in outs[1:]} == {"long_range"}
     assert dense.map.keyframes[-1].kf_id >= 1.4 * sparse.map.keyframes[-1].kf_id
-    assert s["rel_trans"] < 0.05 and 0.3 < s["nees"] < 15.0  # 0.46 since the unbiased disparity (see above)
+    assert s["rel_trans"] < 0.05 and 0.5 < s["nees"] < 15.0
 
 
 def test_biased_prior_does_not_leak_into_the_vision_only_answer() -> None:

@@ -44,10 +44,14 @@ def test_subpixel_disparity_is_unbiased_across_fractions() -> None:
     (std) stays a few hundredths of a pixel."""
     rng = np.random.default_rng(1)
     uv = np.column_stack([rng.uniform(40, 600, 400), rng.uniform(20, 460, 400)])
+    biased = []
     for k, d_true in enumerate((0.1, 0.25, 0.4, 0.5, 0.6, 0.75, 0.9, 1.25, 1.6, 2.0)):
         left, right = _pair(d_true, blur_px=0.7, noise_grey=1.5, seed=k)
-        d = match_rows(left, right, uv, np.full(len(uv), -1.0), np.full(len(uv), 8.0), 3, 0.85, 3.0)
+        d = match_rows(left, right, uv, np.full(len(uv), -1.0), np.full(len(uv), 8.0), 3, 0.85, 3.0, "bspline")
+        lin = match_rows(left, right, uv, np.full(len(uv), -1.0), np.full(len(uv), 8.0), 3, 0.85, 3.0, "linear")
         found = np.isfinite(d)
         assert found.mean() > 0.95
         assert abs(np.mean(d[found]) - d_true) < 0.005, d_true
+        biased.append(np.nanmean(lin) - d_true)
         assert np.std(d[found]) < 0.05
+    assert max(np.abs(biased)) > 0.005  # the linear refinement's pull, which the test is there to catch
