@@ -32,8 +32,8 @@ vo:
   # prior_in_estimate: the paper's Eq. 8 blend (w = reprojection_weight) stays on for the scenarios until the
   # VO's correlated errors are fused as such (issue 11, Sec. 2): with the vision-only answer (false, the
   # library default) and per-frame white fusion, gps_outage_500s seed 7 gave ekf x/y 25.70/2.79 m over the
-  # outage against 11.02/1.11 m with the blend (`python -m scenarios.run gps_outage_500s`, new matcher; one
-  # seed, so a pointer, not a decision), and the ci_* medians of 3 seeds missed two of their gates
+  # outage against 11.02/1.11 m with the blend (`python -m scenarios.run gps_outage_500s`, both with
+  # `subpixel: bspline`; one seed, so a pointer, not a decision), and the ci_* medians of 3 seeds missed two of their gates
   # (`python -m pytest tests/scenarios/test_ci_scenarios.py`). The blend's cost: a 1 %-biased prior comes out
   # at 76 % in the VO's translation at 130 m, 0.2 % vision-only (`python -m estimator.vo.bench --prior-leak`).
   prior_in_estimate: true
