@@ -132,11 +132,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--drift", action="store_true", help="VO-only drift of both configurations, synthetic")
     ap.add_argument("--prior-leak", action="store_true", help="share of a 1 %% prior bias in the VO's answer")
     ap.add_argument("--windowed", action="store_true", help="windowed NEES at 12 m and 130 m, seeds 1 and 2")
+    ap.add_argument("--subpixel", choices=("linear", "bspline"), default="linear", help="sub-pixel refinement timed")
     args = ap.parse_args(argv)
     if args.frames < 2:
         ap.error(f"--frames must be at least 2, got {args.frames}")
     cv2.setNumThreads(1)
-    config = VoConfig(long_range=not args.static)
+    config = VoConfig(long_range=not args.static, subpixel=args.subpixel)
     if args.drift:
         for alt in (10.0, 150.0):
             for cfg in (VoConfig(), VoConfig(long_range=False)):
