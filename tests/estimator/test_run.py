@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from cheap_scenario import CHEAP
 
 from estimator.dataset_run import run_on_dataset
 from estimator.run import main
@@ -17,8 +18,6 @@ from scenarios import run as scenario_cli
 from scenarios.spec import TUNING_FILE, load_scenario
 from scenarios.variants import run_ekf_variant
 from sim_world.export import ensure_dataset
-
-CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
 
 
 def test_real_euroc_format_imu_and_stereo(euroc_sequence, tmp_path, capsys) -> None:

@@ -6,13 +6,12 @@ import json
 
 import numpy as np
 import pytest
+from cheap_scenario import CHEAP
 
 from estimator.run import main as estimator_run
 from evaluation.score import main
 from measurements import so3
 from scenarios.run import main as scenario_run
-
-CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
 
 
 @pytest.fixture(scope="module")

@@ -6,12 +6,12 @@ from __future__ import annotations
 import json
 
 import pytest
+from cheap_scenario import CHEAP
 
 from measurements.config import ConfigError
 from scenarios.run import EXIT_GATE_FAILED, EXIT_OK, main
 from scenarios.spec import scenario_from_dict
 
-CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
 GPS_EXT = '{name: gps_ext, command: "{python} tests/external_estimator.py {dataset} {out}/est.tum", output: est.tum}'
 
 

@@ -5,11 +5,10 @@ from __future__ import annotations
 import json
 
 import pytest
+from cheap_scenario import CHEAP
 
 from evaluation.pipeline import rescore_run
 from scenarios.run import main
-
-CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
 
 
 def _paths(node, prefix=()) -> set[tuple]:

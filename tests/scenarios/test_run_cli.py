@@ -5,10 +5,9 @@ from __future__ import annotations
 import json
 
 import pytest
+from cheap_scenario import CHEAP
 
 from scenarios.run import EXIT_GATE_FAILED, EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, main
-
-CHEAP = "name: cheap\nmission: {preset: ci_low_altitude}\ntimeline: [{type: gps_outage, t0_s: 40.0, t1_s: 60.0}]\n"
 
 
 def test_list(capsys) -> None:
