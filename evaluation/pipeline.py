@@ -25,8 +25,7 @@ from evaluation.trajectory_io import read_paper_truth, read_run, write_estimate,
 from evaluation.visualization import write_rrd
 from measurements import EstimateTrack, RelativePose, StereoFrame, UpdateRecord
 from measurements.config import merge
-
-DEFAULT_ALIGNMENT: dict[str, Alignment] = {"vo_only": "origin"}
+from measurements.variants import kind_of
 
 
 def evaluate_run(
@@ -66,15 +65,17 @@ def evaluate_run(
     (counters, stage times, update statistics, ...) are kept: keys are added, never removed.
     ``variant_errors``: variants that delivered no trajectory (an external command that failed), by name: the
     reason. They are recorded as ``variant_errors`` and fail the run (``passed`` false); the others are scored.
-    ``alignments`` defaults to origin alignment for ``vo_only`` and none for EKF variants (they share the nav
-    frame). ``segment_lengths_m``: fixed RPE segment lengths (default 10..50 % of each window's path length).
+    ``alignments`` defaults to each variant's row of ``measurements.variants`` (origin alignment for the VO
+    alone, none for the EKF variants: they share the nav frame); each variant's ``alignment`` is recorded in
+    its entry, so that a re-scoring aligns it the same way. ``segment_lengths_m``: fixed RPE segment lengths
+    (default 10..50 % of each window's path length).
     ``paper_gt``: the paper's truth (:func:`evaluation.frames.paper_truth_in_nav`); when given, every window
     also gets ``truth.paper`` (the accuracy keys against it) and ``paper_truth.tum`` is written.
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
     """
     t_start = time.perf_counter()
     out_dir = Path(out_dir)
-    alignments = {**DEFAULT_ALIGNMENT, **(alignments or {})}
+    alignments = {name: (alignments or {}).get(name, kind_of(name).alignment) for name in estimates}
     updates = updates or {}
     timing = timing or {}
     if write_trajectories:
@@ -85,8 +86,8 @@ def evaluate_run(
             write_paper_truth(out_dir, paper_gt)
     variants = {}
     for name, est in estimates.items():
-        align = alignments.get(name, "none")
-        entry = variant_entry(score(est, gt, windows, align, updates.get(name), segment_lengths_m))
+        align = alignments[name]
+        entry = variant_entry(score(est, gt, windows, align, updates.get(name), segment_lengths_m), alignment=align)
         entry["timing"].update(timing.get(name, {}))
         if counters is not None and name in counters:
             entry["counters"] = dict(counters[name])
@@ -147,7 +148,14 @@ def rescore_run(run_dir: str | Path, gates: Iterable[Gate] | None = None) -> dic
         windows,
         gates,
         timing=timing,
+        alignments=recorded_alignments(old),
         write_trajectories=False,
         paper_gt=read_paper_truth(run_dir),
         previous=old,
     )
+
+
+def recorded_alignments(doc: Mapping[str, Any] | None) -> dict[str, Alignment]:
+    """The alignment each variant of a metrics.json document was scored with (none recorded, in a document
+    written before they were: the variant's row of ``measurements.variants`` decides)."""
+    return {name: v["alignment"] for name, v in (doc or {}).get("variants", {}).items() if "alignment" in v}

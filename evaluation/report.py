@@ -14,6 +14,7 @@ from pathlib import Path
 from evaluation.gates import format_gate
 from evaluation.metrics import AXES, FULL_WINDOW, window_for_truth
 from measurements.io import atomic_write_text
+from measurements.variants import kind_of
 
 # (variant, t0 s, t1 s) -> (paper row label, RMSE x, y, z in m): Table 2.
 PAPER_TABLE_2 = {
@@ -28,7 +29,6 @@ PAPER_TABLE_1 = (
     ("ORB-SLAM 2.0 VO (before it fails)", (5.0012, 21.1514, 3.3277)),
     ("Long-range VO (whole 12-min flight)", (5.8547, 7.6728, 4.5409)),
 )
-VO_VARIANTS = ("vo_only",)
 
 
 def _f(x: float | None, digits: int = 4) -> str:
@@ -50,7 +50,7 @@ def _paper_row(variant: str, window: Mapping) -> tuple[str, tuple[float, float, 
 def _table_2(variants: Mapping[str, Mapping]) -> list[str]:
     rows = []
     for name, v in variants.items():
-        if name in VO_VARIANTS:
+        if kind_of(name).vo_alone:
             continue
         for wname, w in v["windows"].items():
             paper = _paper_row(name, w)
@@ -75,8 +75,8 @@ def _table_2(variants: Mapping[str, Mapping]) -> list[str]:
 
 def _table_1(variants: Mapping[str, Mapping]) -> list[str]:
     rows = []
-    for name in VO_VARIANTS:
-        for wname, w in variants.get(name, {}).get("windows", {}).items():
+    for name in (n for n in variants if kind_of(n).vo_alone):
+        for wname, w in variants[name]["windows"].items():
             rows.append([f"{name} ({wname}, {w['t0']:g}-{w['t1']:g} s)", *(_f(w["rmse_m"][k]) for k in AXES)])
     rows += [[f"paper: {label}", *(f"{x:.4f}" for x in xyz)] for label, xyz in PAPER_TABLE_1]
     return ["## VO path RMSE (paper Table 1 layout, m)", "", *_table(["method", "RMSE x", "RMSE y", "RMSE z"], rows)]

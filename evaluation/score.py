@@ -30,7 +30,7 @@ from evaluation.frames import NavTrack, evaluation_origin, ground_truth_in_nav
 from evaluation.gates import Gate, load_gates
 from evaluation.metrics import FULL_WINDOW, make_windows
 from evaluation.metrics_json import read_metrics_json
-from evaluation.pipeline import DEFAULT_ALIGNMENT, evaluate_run
+from evaluation.pipeline import evaluate_run, recorded_alignments
 from evaluation.trajectory_io import GROUND_TRUTH_NAME, TrajectoryFileError, read_run, write_estimate
 from measurements import EstimateTrack, so3
 from measurements.euroc.dataset import Dataset, DatasetError, read_dataset
@@ -174,7 +174,7 @@ def score_estimate(
         write_estimate(out, name, estimate)  # the run's own files stay as they are
     return evaluate_run(
         out, ref.name, ref.seed, ref.wall_s, ref.gt, estimates, ref.windows, ref.gates,
-        alignments={**DEFAULT_ALIGNMENT, name: alignment}, write_trajectories=not in_place, rrd=rrd,
+        alignments={**recorded_alignments(ref.previous), name: alignment}, write_trajectories=not in_place, rrd=rrd,
         previous=ref.previous,
     )  # fmt: skip
 

@@ -11,7 +11,7 @@ the run), ``{out}`` the variant's own work folder in the run folder (``external/
 interpreter. The command runs without a shell, from the current folder; its output (``output``, relative
 to ``{out}``) is a TUM file or, with ``format: euroc``, a EuRoC pose CSV, scored with ``alignment`` (default
 ``se3``: an estimator's own world frame). A command that fails, times out, or writes no readable trajectory
-is an error for that variant only (``external_errors`` in metrics.json); the other variants go on.
+is an error for that variant only (``variant_errors`` in metrics.json); the other variants go on.
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ from evaluation.score import read_estimate_file
 from measurements import EstimateTrack
 from measurements.config import ConfigError, load
 from measurements.io import atomic_write_text
+from measurements.variants import VariantKind, external_kind
 
 PLACEHOLDERS = ("dataset", "out", "python")
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
@@ -43,6 +44,11 @@ class ExternalVariant:
     alignment: Literal["se3", "none", "origin"] = "se3"
     images: bool = False  # the dataset folder with its stereo PNGs (rendered once for the run)
     timeout_s: float = field(default=3600.0, metadata={"range": (1.0, None)})
+
+    @property
+    def kind(self) -> VariantKind:
+        """Its row of the variant table (``measurements.variants``)."""
+        return external_kind(self.name, self.alignment)
 
 
 class ExternalVariantError(RuntimeError):

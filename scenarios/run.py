@@ -37,7 +37,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from scenarios.spec import VARIANTS
+    from measurements.variants import NAMES
 
     p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("scenario", nargs="?", help="a name from scenarios/ (see --list) or a scenario file path")
@@ -45,7 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, help="override the scenario's seed")
     p.add_argument("--out", type=Path, help="run folder (default runs/<name>/<utc time>/)")
     p.add_argument("--rerun", action="store_true", help="also write run.rrd for the rerun viewer")
-    p.add_argument("--variants", help=f"comma-separated subset of: {', '.join(VARIANTS)}")
+    p.add_argument("--variants", help=f"comma-separated subset of: {', '.join(NAMES)}")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("--no-cache", action="store_true", help="rebuild the dataset even if cached")
     return p
@@ -69,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
-    from scenarios.spec import VARIANTS, load_scenario
+    from measurements.variants import NAMES
+    from scenarios.spec import load_scenario
     from sim_world.spec import known_scenarios
 
     args = build_parser().parse_args(argv)
@@ -84,7 +85,7 @@ def _main(argv: list[str] | None) -> int:
         variants = None  # every variant of the scenario, external ones included
         if args.variants:
             variants = tuple(v.strip() for v in args.variants.split(",") if v.strip())
-            allowed = (*VARIANTS, *(e.name for e in scenario.external))
+            allowed = (*NAMES, *(e.name for e in scenario.external))
             bad = [v for v in variants if v not in allowed]
             if bad or not variants:
                 raise ConfigError(f"--variants: {bad or args.variants!r} not allowed; allowed: {', '.join(allowed)}")

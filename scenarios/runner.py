@@ -25,10 +25,11 @@ from measurements import EstimateTrack, so3
 from measurements.euroc.calibration import read_calibration
 from measurements.euroc.dataset import Dataset, DatasetError, read_dataset
 from measurements.paths import check_name, inside
+from measurements.variants import KINDS
 from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
-from scenarios.variants import FRAME_VARIANTS, VariantResult, run_ekf_variant, run_vo_only_variant, vo_config_for
+from scenarios.variants import VariantResult, run_variant
 from sim_world.export import DEFAULT_CACHE, ensure_dataset, frame_stream_from_truth
 
 RRD_FRAME_EVERY = 10  # with --rerun, every 10th stereo frame (1 Hz) goes into run.rrd with its tracked features
@@ -114,6 +115,8 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     duration = float(ds.ground_truth.t_s[-1])
     windows = make_windows(duration, gps_outages(scenario.sim))
     scored = (*variants, *ext_tracks)
+    # the variant whose VO frames, features and outputs go into run.rrd (its row says so)
+    rec = next((r for n, r in results.items() if KINDS[n].rerun_frames), None)
     gates = [g for g in scenario.gates if g.variant in scored and (g.ratio_to is None or g.ratio_to in scored)]
     doc = evaluate_run(
         out_dir,
@@ -124,14 +127,14 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
         {**{n: r.track for n, r in results.items()}, **ext_tracks},
         windows,
         gates,
-        alignments={e.name: e.alignment for e in external},
+        alignments={e.name: e.kind.alignment for e in external},  # the built-in rows' are evaluation's default
         updates={n: r.updates for n, r in results.items()},
         timing={n: _timing(r) for n, r in results.items()},
         rrd=options.rerun,
         gps_fixes_n=gps_fixes_in_nav(ds.gps, eval_origin),
-        vo_info=results["ekf"].vo_outputs if "ekf" in results else None,
-        frames=results["ekf"].frames if "ekf" in results else None,
-        features_px=results["ekf"].features_px if "ekf" in results else None,
+        vo_info=rec.vo_outputs if rec else None,
+        frames=rec.frames if rec else None,
+        features_px=rec.features_px if rec else None,
         paper_gt=paper_gt,
         counters={n: r.counters for n, r in results.items()},
         extra={
@@ -153,7 +156,7 @@ def _run_variants(
     scenario: Scenario, ds: Dataset, est_cfg, variants: tuple[str, ...], progress: bool, keep_frames_every: int
 ) -> dict[str, VariantResult]:
     results: dict[str, VariantResult] = {}
-    frame_variants = [v for v in variants if v in FRAME_VARIANTS]
+    frame_variants = [v for v in variants if KINDS[v].frames]
     threads: list[threading.Thread] = []
     errors: list[BaseException] = []
     if frame_variants:
@@ -167,13 +170,7 @@ def _run_variants(
             def work(i: int = i, name: str = name) -> None:
                 try:
                     frames = fan.consumer(i)
-                    if name == "vo_only":
-                        results[name] = run_vo_only_variant(ds, scenario.vo, est_cfg, frames, T_nc0)
-                    else:
-                        keep = keep_frames_every if name == "ekf" else 0
-                        results[name] = run_ekf_variant(
-                            name, ds, est_cfg, vo_config_for(name, scenario.vo), frames, keep
-                        )
+                    results[name] = run_variant(name, ds, est_cfg, scenario.vo, frames, T_nc0, keep_frames_every)
                 except BaseException as e:
                     errors.append(e)
 
@@ -181,8 +178,8 @@ def _run_variants(
             th.start()
             threads.append(th)
     for name in variants:
-        if name not in FRAME_VARIANTS:
-            results[name] = run_ekf_variant(name, ds, est_cfg, scenario.vo, None)
+        if not KINDS[name].frames:
+            results[name] = run_variant(name, ds, est_cfg, scenario.vo, None)
     for th in threads:
         th.join()
     if errors:

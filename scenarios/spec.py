@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import yaml
 
@@ -14,13 +14,12 @@ from estimator.vo.config import VoConfig
 from evaluation.gates import Gate, load_gates
 from evaluation.metrics import make_windows
 from measurements.config import ConfigError, load, merge
+from measurements.variants import NAMES
 from scenarios.external import ExternalVariant, load_external
 from sim_world.sensors.events import GpsOutage, of_type
 from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
 
 TUNING_FILE = Path(__file__).parent / "presets" / "tuning.yaml"
-VARIANTS = ("ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo")
-Variant = Literal["ekf", "ekf_no_vo", "vo_only", "ekf_ideal_vo", "ekf_stereo_vo"]
 
 
 @dataclass(frozen=True)
@@ -28,7 +27,7 @@ class Scenario:
     sim: SimSpec
     estimator: EkfConfig
     vo: VoConfig
-    variants: tuple[Variant, ...]
+    variants: tuple[str, ...]  # built-in variants (rows of measurements.variants.KINDS)
     gates: tuple[Gate, ...] = field(default_factory=tuple)
     source: str = ""
     # the merged ``estimator:`` mapping (tuning.yaml under the scenario's): estimator.configure adds the
@@ -56,14 +55,14 @@ def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source:
     vo = load(VoConfig, merge(tuning.get("vo") or {}, data.get("vo") or {}), "vo")
     variants_data = data.get("variants", ["ekf_no_vo", "ekf_ideal_vo"])
     if not isinstance(variants_data, list) or not variants_data:
-        raise ConfigError(f"variants: expected a non-empty list; allowed values: {', '.join(VARIANTS)}")
+        raise ConfigError(f"variants: expected a non-empty list; allowed values: {', '.join(NAMES)}")
     external: list[ExternalVariant] = []
     for i, v in enumerate(variants_data):
         if isinstance(v, dict):  # an external estimator (scenarios.external)
-            external.append(load_external(v, f"variants[{i}]", VARIANTS))
-        elif v not in VARIANTS:
+            external.append(load_external(v, f"variants[{i}]", NAMES))
+        elif v not in NAMES:
             raise ConfigError(
-                f"variants[{i}]: {v!r} is not allowed; allowed values: {', '.join(VARIANTS)}, or a mapping "
+                f"variants[{i}]: {v!r} is not allowed; allowed values: {', '.join(NAMES)}, or a mapping "
                 "{name, command, output} for an external estimator"
             )
     builtin = [v for v in variants_data if not isinstance(v, dict)]

@@ -1,9 +1,9 @@
-"""The estimator variants of DESIGN.md §3, each built from a dataset's records (and rendered frames).
+"""The built-in estimator variants of DESIGN.md §3, each built from a dataset's records (and rendered frames).
 
-``ekf_no_vo``: IMU + GPS + barometer. ``ekf_ideal_vo``: plus the dataset's ideal relative poses (ground
-truth with the VO's stated noise). ``ekf``: plus the long-range stereo VO on rendered frames.
-``ekf_stereo_vo``: the same VO with the long-range mechanisms off. ``vo_only``: the VO alone, chained,
-with a gyro-integration prior only (origin-aligned when scored).
+What each variant is (frames, VO settings, ideal VO, alignment, rerun frames) is its row in
+``measurements.variants.KINDS``; this module runs them: the EKF variants through ``estimator.dataset_run``
+(with the long-range stereo VO where the row has frames), and the VO alone, chained, with a gyro-integration
+prior only.
 """
 
 from __future__ import annotations
@@ -22,8 +22,7 @@ from estimator.vo.odometry import LongRangeStereoVO
 from estimator.vo.vo_only import gyro_prior, run_vo_only
 from measurements import EstimateTrack, ImuSample, RelativePose, StereoFrame
 from measurements.euroc.dataset import Dataset
-
-FRAME_VARIANTS = ("ekf", "ekf_stereo_vo", "vo_only")
+from measurements.variants import KINDS, VariantKind
 
 
 @dataclass(frozen=True)
@@ -39,8 +38,9 @@ class VariantResult:
     features_px: dict[float, np.ndarray] | None = None
 
 
-def vo_config_for(variant: str, vo: VoConfig) -> VoConfig:
-    return replace(vo, long_range=False) if variant == "ekf_stereo_vo" else vo
+def vo_config_for(kind: VariantKind, vo: VoConfig) -> VoConfig:
+    """The scenario's VO settings with the variant's overrides."""
+    return replace(vo, **dict(kind.vo_overrides)) if kind.vo_overrides else vo
 
 
 class _RecordingOdometry:
@@ -74,15 +74,16 @@ def run_ekf_variant(
 ) -> VariantResult:
     """One EKF variant over the dataset; frame variants also consume ``frames`` (time-ordered) and keep every
     ``keep_frames_every``-th of them (0: none) for the rerun recording."""
+    kind = KINDS.get(name)
+    if kind is None or not kind.is_ekf:
+        raise ValueError(f"{name} is not an EKF variant")
     odometry = None
-    if name in ("ekf", "ekf_stereo_vo"):
+    if kind.frames:
         if frames is None:
             raise ValueError(f"variant {name} needs rendered frames")
-        odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(name, vo)), keep_frames_every)
-    elif name not in ("ekf_no_vo", "ekf_ideal_vo"):
-        raise ValueError(f"{name} is not an EKF variant")
+        odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(kind, vo)), keep_frames_every)
     # the same record assembly as python -m estimator.run
-    res: EstimatorResult = estimate(ds, ekf, frames if odometry else None, odometry, ideal_vo=name == "ekf_ideal_vo")
+    res: EstimatorResult = estimate(ds, ekf, frames if odometry else None, odometry, ideal_vo=kind.ideal_vo)
     vo_ms = res.timing.get("vo_ms_per_frame_median")
     timing = {
         "ekf_us_per_imu_median": res.timing.get("us_per_imu_median"),
@@ -97,14 +98,35 @@ def run_ekf_variant(
     )  # fmt: skip
 
 
-def run_vo_only_variant(
-    ds: Dataset, vo: VoConfig, ekf: EkfConfig, frames: Iterable[StereoFrame], T_nc0: np.ndarray
+def run_variant(
+    name: str,
+    ds: Dataset,
+    ekf: EkfConfig,
+    vo: VoConfig,
+    frames: Iterable[StereoFrame] | None,
+    T_nc0: np.ndarray | None = None,
+    keep_frames_every: int = 0,
 ) -> VariantResult:
-    """The VO alone, chained from the true initial camera pose in nav ``T_nc0``, gyro prior only."""
+    """Built-in variant ``name`` as its row says: the EKF (:func:`run_ekf_variant`) or the VO alone
+    (:func:`run_vo_only_variant`, chained from ``T_nc0``); rerun frames kept only where the row asks."""
+    kind = KINDS[name]
+    keep = keep_frames_every if kind.rerun_frames else 0
+    if kind.vo_alone:
+        if frames is None or T_nc0 is None:
+            raise ValueError(f"variant {name} needs rendered frames and the initial camera pose")
+        return run_vo_only_variant(name, ds, vo, ekf, frames, T_nc0)
+    return run_ekf_variant(name, ds, ekf, vo, frames, keep)
+
+
+def run_vo_only_variant(
+    name: str, ds: Dataset, vo: VoConfig, ekf: EkfConfig, frames: Iterable[StereoFrame], T_nc0: np.ndarray
+) -> VariantResult:
+    """The VO alone (with the row's VO settings), chained from the true initial camera pose in nav ``T_nc0``,
+    gyro prior only."""
     T_bc = np.asarray(ekf.vo.T_bc)
     tee = _Tee(frames)
     priors = _gyro_priors(ds.imu, tee, T_bc, ekf)
-    odometry = LongRangeStereoVO(vo)
+    odometry = LongRangeStereoVO(vo_config_for(KINDS[name], vo))
     t0 = time.perf_counter()
     traj = run_vo_only(tee, odometry, T_nc0, priors)
     wall = time.perf_counter() - t0
@@ -115,7 +137,7 @@ def run_vo_only_variant(
     track = EstimateTrack(traj.t_s, T_nb[:, :3, 3].copy(), T_nb[:, :3, :3].copy(), z3, no_cov)
     counters = {"frames": n, "tracking_lost": int(np.sum(~traj.valid))}
     return VariantResult(
-        "vo_only", track, [], counters, {"ekf_us_per_imu_median": None, "vo_hz": n / wall if wall else None}
+        name, track, [], counters, {"ekf_us_per_imu_median": None, "vo_hz": n / wall if wall else None}
     )
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 from evaluation.campaign_plots import plot_campaign_nees, plot_seed_spread
 from evaluation.metrics import AXES
 from measurements.io import atomic_write_text
+from measurements.variants import kind_of
 from scenarios.campaign.aggregate import campaign_gates, monte_carlo_nees, read_docs, results
 from scenarios.campaign.execute import clean_unfinished, execute, finished_outcome, is_finished, prepare_datasets
 from scenarios.campaign.plan import Plan
@@ -82,7 +83,7 @@ def summarise(plan: Plan, out_dir: Path, outcomes: dict) -> dict:
         res[sid] = results(docs)
         nees[sid] = {}
         for variant in plan.variants:
-            if variant != "vo_only" and (s := monte_carlo_nees(done, variant, windows)) is not None:
+            if kind_of(variant).covariance and (s := monte_carlo_nees(done, variant, windows)) is not None:
                 nees[sid][variant] = s
         gates += campaign_gates(sid, plan.scenarios[sid].gates, docs)
     all_ok = all(r["status"] == "ok" for r in runs)

@@ -21,7 +21,8 @@ from typing import Any
 import yaml
 
 from measurements.config import ConfigError
-from scenarios.spec import VARIANTS, Scenario, scenario_from_dict
+from measurements.variants import NAMES
+from scenarios.spec import Scenario, scenario_from_dict
 from sim_world.spec import find_scenario, read_scenario_file
 
 BASE_SETTING = "base"
@@ -151,9 +152,9 @@ def make_plan(
     path = find_scenario(name_or_file)
     base = read_scenario_file(path)
     if variants is not None:
-        bad = [v for v in variants if v not in VARIANTS]
+        bad = [v for v in variants if v not in NAMES]
         if bad or not variants:
-            raise ConfigError(f"--variants: {bad or variants!r} not allowed; allowed: {', '.join(VARIANTS)}")
+            raise ConfigError(f"--variants: {bad or variants!r} not allowed; allowed: {', '.join(NAMES)}")
     settings = settings_grid(sweeps)
     jobs, scenarios = [], {}
     for setting in settings:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from evaluation.metrics import AXES
 from evaluation.report import PAPER_TABLE_2, _table, plot_links, write_markdown
+from measurements.variants import kind_of
 
 
 def _f(x: float | None, digits: int = 3) -> str:
@@ -24,7 +25,7 @@ def _mi(s: Mapping | None) -> str:
 def _table_2(setting: str, res: Mapping, windows: Mapping[str, tuple[float, float]]) -> list[str]:
     rows = []
     for variant, by_window in res.items():
-        if variant == "vo_only":
+        if kind_of(variant).vo_alone:
             continue
         for window, m in by_window.items():
             t0, t1 = windows[window]

@@ -8,6 +8,7 @@ import json
 import pytest
 from cheap_scenario import CHEAP
 
+from evaluation.pipeline import rescore_run
 from measurements.config import ConfigError
 from scenarios.run import EXIT_GATE_FAILED, EXIT_OK, main
 from scenarios.spec import scenario_from_dict
@@ -31,6 +32,10 @@ def test_external_variant_scored_beside_ours(tmp_path, capsys) -> None:
     assert "gps_ext" in report and "ekf_no_vo" in report
     assert (out / "gps_ext.tum").is_file() and (out / "external" / "gps_ext" / "log.txt").is_file()
     assert "gps_ext" in capsys.readouterr().out
+    # its row (measurements.variants.external_kind) is recorded: a re-scoring aligns it the same way
+    assert {n: v["alignment"] for n, v in doc["variants"].items()} == {"ekf_no_vo": "none", "gps_ext": "se3"}
+    again = rescore_run(out)["variants"]["gps_ext"]["windows"]["full"]
+    assert again["rmse_m"] == pytest.approx(ext["full"]["rmse_m"], rel=1e-5)  # TUM files: rounded poses
 
 
 def test_failing_and_missing_commands_are_errors_for_that_variant(tmp_path, capsys) -> None:
