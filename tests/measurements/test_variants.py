@@ -82,4 +82,3 @@ def test_the_string_check_finder_finds_them(tmp_path) -> None:
         "['ekf']",
         "['ekf_no_vo']",
     ]
-
