@@ -25,9 +25,30 @@ import numpy as np
 from estimator.rotation import Mat3, Vec3, exp_rows, matmul, matvec, matvec_t
 from estimator.state import IDX, NavState
 
-_L_NG = slice(0, 3)  # columns of L for the gyro noise n_g (W of Eq. 23: n_g, n_a, r_g, r_a, baro random walk)
-_L_GPS = slice(13, 15)  # columns of L for the GPS-error driving noise (north, east)
-_N_W = 15
+
+class _NoiseIndex:
+    """Named slices of the process-noise vector W (the columns of L): Eq. 23's (n_g, n_a, r_g, r_a), then the
+    optional barometer-bias random walk and the GPS-error driving noise (north, east)."""
+
+    __slots__ = ()
+    n_g = slice(0, 3)  # gyro white noise
+    n_a = slice(3, 6)  # accelerometer white noise
+    r_g = slice(6, 9)  # gyro bias random walk
+    r_a = slice(9, 12)  # accelerometer bias random walk
+    baro = slice(12, 13)  # barometer bias random walk (beyond the paper)
+    gps = slice(13, 15)  # GPS-error driving noise, north/east (beyond the paper)
+    dim = 15
+
+
+W_IDX = _NoiseIndex()
+# the diagonal blocks of L: each state slot with the noise that drives it (Eq. 24, 25, 28)
+_DIAGONAL = (
+    (IDX.theta, W_IDX.n_g),
+    (IDX.v, W_IDX.n_a),
+    (IDX.bg, W_IDX.r_g),
+    (IDX.ba, W_IDX.r_a),
+    (IDX.b_baro, W_IDX.baro),
+)
 
 
 def _step(
@@ -112,7 +133,7 @@ class ErrorJacobians:
         sigma_gps_m: float = 0.0,
         tau_gps_s: float = math.inf,
     ) -> None:
-        n_w = _N_W  # W of Eq. 23, plus the optional baro-bias random walk and GPS-error driving noise
+        n_w = W_IDX.dim  # W of Eq. 23, plus the optional baro-bias random walk and GPS-error driving noise
         self.JL = np.zeros((IDX.dim, IDX.dim + n_w))
         self.J = self.JL[:, : IDX.dim]
         self.L = self.JL[:, IDX.dim :]
@@ -123,14 +144,12 @@ class ErrorJacobians:
         self._rdt = 0.0
         self._gps_decay = 1.0
         self._gps_rows = np.arange(IDX.b_gps.start, IDX.b_gps.stop)
-        self._gps_cols = np.arange(_L_GPS.start, _L_GPS.stop)
+        self._gps_cols = np.arange(W_IDX.gps.start, W_IDX.gps.stop)
         d = np.arange(3)
         self._J_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d])
         self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
-        self._L_rows = np.concatenate(
-            [IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d, [IDX.b_baro.start]]
-        )
-        self._L_cols = np.arange(_L_GPS.start)  # the diagonal noise columns before the GPS-error block
+        self._L_rows = np.concatenate([np.arange(slot.start, slot.stop) for slot, _ in _DIAGONAL])
+        self._L_cols = np.concatenate([np.arange(w.start, w.stop) for _, w in _DIAGONAL])
         self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
 
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
@@ -148,7 +167,7 @@ class ErrorJacobians:
                 flat(IDX.v, IDX.bg, off_r, off_c),
                 flat(IDX.v, IDX.theta, off_r, off_c),
                 flat(IDX.v, IDX.v, off_r, off_c),
-                flat(IDX.v, _L_NG, off_r, off_c, IDX.dim),
+                flat(IDX.v, W_IDX.n_g, off_r, off_c, IDX.dim),
             ]
         )
 

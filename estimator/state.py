@@ -41,6 +41,23 @@ class _Index:
 IDX = _Index()
 
 
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+# The default of NavState.b_gps_m: a NamedTuple default is one object shared by every state, so it is read-only
+# (an in-place change raises instead of changing every state's estimate).
+_ZERO_NE_M = _read_only(np.zeros(2))
+
+
+class NavPose(NamedTuple):
+    """A body pose in nav: position (3,) m and attitude (3, 3) body -> nav (the pseudo-absolute VO chain)."""
+
+    p_n: np.ndarray
+    R_nb: np.ndarray
+
+
 class GpsRecovery(NamedTuple):
     """Book-keeping of the GPS recovery policy (part of the state, so that re-integration replays it)."""
 
@@ -62,10 +79,10 @@ class NavState(NamedTuple):
     R_l: np.ndarray  # (3, 3) cloned attitude
     t_clone_s: float  # time of the clone
     omega_b: np.ndarray  # (3,) bias-corrected angular rate of the last IMU sample, rad/s
-    T_vo: tuple[np.ndarray, np.ndarray] | None = None  # (p_n, R_nb) of the pseudo-absolute VO chain
+    T_vo: NavPose | None = None  # body pose of the pseudo-absolute VO chain (vo.mode pseudo_absolute)
     gps: GpsRecovery = GpsRecovery()  # GPS recovery policy book-keeping
     b_baro_m: float = 0.0  # barometer height bias estimate (optional state)
-    b_gps_m: np.ndarray = np.zeros(2)  # (2,) GPS position error estimate north/east, m (optional state)
+    b_gps_m: np.ndarray = _ZERO_NE_M  # (2,) GPS position error estimate north/east, m (optional state)
 
     @property
     def v_n(self) -> np.ndarray:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from estimator import rotation
-from estimator.propagation import ErrorJacobians, integrate
+from estimator.propagation import W_IDX, ErrorJacobians, integrate
 from estimator.state import IDX, NavState
 from measurements import so3
 
@@ -59,7 +59,7 @@ def test_fused_step_equals_integrate_and_fill(dt: float) -> None:
     np.testing.assert_array_equal(fused.J, separate.J)
     np.testing.assert_array_equal(fused.L, separate.L)
     np.testing.assert_array_equal(fused.JL, np.hstack([fused.J, fused.L]))
-    assert fused.L[IDX.b_baro.start, 12] == pytest.approx(0.05 * np.sqrt(dt))
+    assert fused.L[IDX.b_baro.start, W_IDX.baro.start] == pytest.approx(0.05 * np.sqrt(dt))
 
 
 def _reference_step(x: NavState, gyro: np.ndarray, accel: np.ndarray, dt: float) -> tuple[NavState, np.ndarray]:
