@@ -27,7 +27,7 @@ from estimator.state import NavState
 from estimator.state_helper import StateHelper, rejected
 from estimator.updates import frames
 from estimator.updates.baro import BaroReference, baro_height_m, update_baro
-from estimator.updates.gps import gps_observation, gps_sigmas, update_gps
+from estimator.updates.gps_control import gps_observation, gps_sigmas, update_gps
 from estimator.updates.vo_pseudo_absolute import update_vo_pseudo_absolute
 from estimator.updates.vo_relative import predict_relative, update_vo_relative, vo_relative_jacobian
 from measurements import BaroSample, GpsFix, ImuSample, RelativePose, UpdateRecord

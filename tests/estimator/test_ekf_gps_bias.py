@@ -19,7 +19,8 @@ from estimator.propagation import ErrorJacobians, integrate
 from estimator.state import IDX, local, retract
 from estimator.state_helper import StateHelper
 from estimator.synthetic import SyntheticConfig, gauss_markov_at, generate, position_error_n
-from estimator.updates.gps import GpsObservation, gps_model, gps_sigmas, reset_to_gps
+from estimator.updates.gps_control import gps_sigmas
+from estimator.updates.gps_fusion import GpsObservation, gps_model, reset_to_gps
 from measurements import GpsFix
 from measurements.config import ConfigError, load, merge, to_dict
 

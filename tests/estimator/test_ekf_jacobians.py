@@ -14,7 +14,7 @@ from estimator.propagation import ErrorJacobians, integrate
 from estimator.state import IDX, NavState, local, retract
 from estimator.updates import frames
 from estimator.updates.baro import BaroReference, baro_model
-from estimator.updates.gps import GpsObservation, gps_model
+from estimator.updates.gps_fusion import GpsObservation, gps_model
 from estimator.updates.vo_pseudo_absolute import vo_pseudo_absolute_model
 from estimator.updates.vo_relative import vo_relative_model
 from measurements import so3

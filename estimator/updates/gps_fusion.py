@@ -1,5 +1,6 @@
-"""GPS update on north/east position and velocity of the antenna (Eq. 39-40), GPS health (Sec. 4.4) and
-the recovery reset after an outage (beyond the paper).
+"""GPS fusion: north/east position and velocity of the antenna (Eq. 39-40), the gated update and the reset to a
+fix. When to fuse, reject or reset (health, the recovery policy, its timeouts) is ``gps_control``'s
+(PX4 EKF2's ``gps_fusion`` / ``gps_control`` split).
 
 Deviation from Eq. 40: the velocity row's attitude block is -R [v_b + w x t_bg]x (Eq. 40 drops the lever
 arm term), and its gyro-bias block is R [t_bg]x (Eq. 40 prints [t_ig]x without R; DESIGN.md §5).
@@ -10,16 +11,13 @@ z_p = p + R t_bg + b (Eq. 39 + b, H_b = I). With it off, b and its covariance st
 
 from __future__ import annotations
 
-import dataclasses
-import math
 from typing import NamedTuple
 
 import numpy as np
 import pymap3d
 
-from estimator.config import GpsConfig
 from estimator.rotation import cross
-from estimator.state import IDX, GpsRecovery, NavState
+from estimator.state import IDX, NavState
 from estimator.state_helper import MeasurementModel, StateHelper
 from measurements import GpsFix, UpdateRecord
 from measurements.so3 import skew
@@ -35,28 +33,14 @@ class GpsObservation(NamedTuple):
     v_n: np.ndarray  # (3,) m/s
     sigma_p_m: float  # per horizontal axis
     sigma_v_m_s: float  # per horizontal axis
-    trusted: bool  # good enough to count towards the recovery reset
+    trusted: bool  # good enough to count towards the recovery reset (gps_control decides)
 
 
-def gps_sigmas(fix: GpsFix, cfg: GpsConfig) -> tuple[float, float] | None:
-    """Sec. 4.4 "GPS health": reported accuracies (floored), inflated by good_sats/num_sats; None if unhealthy.
-
-    With the GPS-error state on, the position sigma is the white part only: sqrt(sigma^2 - bias_sigma_m^2),
-    at least ``bias_white_floor_m`` (the state carries the time-correlated rest).
-    """
-    if fix.num_sats < cfg.min_sats:
-        return None
-    health = max(1.0, cfg.good_sats / max(fix.num_sats, 1))
-    sigma_p = max(fix.h_acc_m, cfg.sigma_pos_floor_m) * health
-    if cfg.bias_state:
-        sigma_p = math.sqrt(max(sigma_p * sigma_p - cfg.bias_sigma_m**2, cfg.bias_white_floor_m**2))
-    return sigma_p, max(fix.speed_acc_m_s, cfg.sigma_vel_floor_m_s) * health
-
-
-def gps_observation(fix: GpsFix, origin: tuple[float, float, float], sigmas: tuple[float, float], cfg: GpsConfig):
+def antenna_observation(
+    fix: GpsFix, origin: tuple[float, float, float], sigmas: tuple[float, float], trusted: bool
+) -> GpsObservation:
     """Antenna position in nav NED about ``origin`` (lat, lon, h) via pymap3d (WGS84)."""
     n, e, d = pymap3d.geodetic2ned(fix.lat_deg, fix.lon_deg, fix.height_m, *origin)
-    trusted = fix.h_acc_m <= cfg.recovery_max_h_acc_m and fix.num_sats >= cfg.good_sats
     return GpsObservation(fix.t_s, np.array([n, e, d]), np.asarray(fix.v_ned_m_s, float), *sigmas, trusted)
 
 
@@ -88,29 +72,11 @@ def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float)
     return MeasurementModel("gps", obs.t_s, r, H, Rm, gate)
 
 
-def update_gps(
-    helper: StateHelper, x: NavState, P: np.ndarray, obs: GpsObservation, cfg: GpsConfig, gate: float
+def fuse_gps(
+    helper: StateHelper, x: NavState, P: np.ndarray, obs: GpsObservation, t_bg_m: np.ndarray, gate: float
 ) -> tuple[NavState, np.ndarray, UpdateRecord]:
-    """Gated GPS update, with the recovery reset of ``GpsConfig`` (beyond the paper).
-
-    A drifted state after a long outage makes the returning fixes fail the 0.95 gate for ever. A streak of
-    ``recovery_rejections`` trusted fixes that began ``recovery_min_outage_s`` or more after the last accepted
-    one ends in a reset to GPS; a multipath jump, which starts right after accepted fixes, is only rejected,
-    unless the rejections last ``recovery_lockout_s``: then the state, not GPS, is what went wrong.
-    """
-    t_bg = np.asarray(cfg.t_bg_m, float)
-    x_new, P_new, rec = helper.update(x, P, gps_model(x, obs, t_bg, gate))
-    if rec.accepted:
-        return x_new._replace(gps=GpsRecovery(0, obs.t_s, False)), P_new, rec
-    if rec.reason != "chi2" or not obs.trusted or cfg.recovery_rejections == 0:
-        return x, P, rec
-    g = x.gps
-    armed = g.armed if g.rejections else obs.t_s - g.last_accept_t_s >= cfg.recovery_min_outage_s
-    locked_out = obs.t_s - g.last_accept_t_s >= cfg.recovery_lockout_s
-    if not (armed or locked_out) or g.rejections + 1 < cfg.recovery_rejections:
-        return x._replace(gps=GpsRecovery(g.rejections + 1, g.last_accept_t_s, armed)), P, rec
-    x_reset, P_reset = reset_to_gps(helper, x._replace(gps=GpsRecovery(0, obs.t_s, False)), P, obs, t_bg)
-    return x_reset, P_reset, dataclasses.replace(rec, accepted=True, reason="reset")
+    """The gated update with ``obs`` (Eq. 39-40 through the state helper's chi-square gate ``gate``)."""
+    return helper.update(x, P, gps_model(x, obs, t_bg_m, gate))
 
 
 def reset_to_gps(
