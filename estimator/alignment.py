@@ -29,13 +29,15 @@ def initial_state(
     cfg: InitConfig,
     baro_bias_sigma_m: float = 0.0,
     gps_bias_sigma_m: float = 0.0,
+    vo_scale_sigma: float = 0.0,
 ) -> tuple[NavState, np.ndarray]:
     """NavState at rest at ``t_s`` and its covariance P(0) (Eq. 30: the clone is the current pose).
 
     ``baro_bias_sigma_m`` > 0 switches the optional barometer-bias slot on (zero: inert). ``gps_bias_sigma_m`` > 0
     switches the GPS-error slot on: the first fix is the nav origin, so with fix = antenna + b + w the position
     error is -(b + w): b starts at 0 with its stationary variance and covariance -sigma_b^2 with p (north/east),
-    and the horizontal position sigma is at least sigma_b."""
+    and the horizontal position sigma is at least sigma_b. ``vo_scale_sigma`` > 0 switches the VO-scale slot on
+    (the scale error starts at 0 with that sigma)."""
     roll, pitch = roll_pitch_from_specific_force(accel_mean_b)
     yaw = math.radians(cfg.heading_deg + cfg.heading_error_deg)
     R = so3.R_from_euler_zyx(roll, pitch, yaw)
@@ -55,6 +57,7 @@ def initial_state(
     P[IDX.bg, IDX.bg] = cfg.sigma_bg_rad_s**2 * np.eye(3)
     P[IDX.ba, IDX.ba] = cfg.sigma_ba_m_s2**2 * np.eye(3)
     P[IDX.b_baro, IDX.b_baro] = baro_bias_sigma_m**2
+    P[IDX.s_vo, IDX.s_vo] = vo_scale_sigma**2
     P[IDX.clone, :] = P[IDX.pose, :]
     P[:, IDX.clone] = P[:, IDX.pose]
     return x, P

@@ -132,6 +132,13 @@ class VoConfig:
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
     T_bc: tuple[Row4, Row4, Row4, Row4] = _T_BC_FORWARD  # left camera pose in body (the paper's T_is)
     clone_time_tol_s: float = field(default=1e-6, metadata={"range": _POS})
+    # Optional VO-scale state (beyond the paper, off by default): the VO measures (1 + s) times the true
+    # translation, s a random walk from N(0, scale_sigma^2) with scale_random_walk_per_sqrt_s [1/sqrt(s)]. A
+    # stereo VO's scale error is common to the frames of a map (sub-pixel disparity bias, depth errors held
+    # fixed); GPS makes it observable, and through an outage it is carried over with a growing sigma.
+    scale_state: bool = False
+    scale_sigma: float = field(default=0.02, metadata={"range": (1e-6, None)})
+    scale_random_walk_per_sqrt_s: float = field(default=3e-4, metadata={"range": (0.0, None)})
 
 
 @dataclass(frozen=True)

@@ -75,9 +75,12 @@ class Ekf:
         b, g = config.baro, config.gps
         rw = b.bias_random_walk_m_sqrt_s if b.bias_state else 0.0
         gps_bias = (g.bias_sigma_m, g.bias_tau_s) if g.bias_state else (0.0, math.inf)
-        self.helper = StateHelper(config.imu, config.min_eigenvalue, rw, *gps_bias)
-        self._helper_args = (config.min_eigenvalue, rw, *gps_bias)  # for the helpers of IMU gaps
+        v = config.vo
+        scale_rw = v.scale_random_walk_per_sqrt_s if v.scale_state else 0.0
+        self._helper_args = (config.min_eigenvalue, rw, *gps_bias, scale_rw)  # also for the helpers of IMU gaps
+        self.helper = StateHelper(config.imu, *self._helper_args)
         self._baro_bias_sigma_m = b.bias_sigma_m if b.bias_state else 0.0
+        self._vo_scale_sigma = v.scale_sigma if v.scale_state else 0.0
         self._gps_bias_sigma_m = gps_bias[0]
         self.counters: dict[str, int] = {}
         self.updates: list[UpdateRecord] = []  # final records (committed when their step leaves the buffer)
@@ -262,7 +265,8 @@ class Ekf:
 
     def predict_relative_pose(self, t_from_s: float, t_to_s: float) -> RelativePose | None:
         """IMU-integral prior for the VO: camera pose at t_to in the camera at t_from (the clone), with
-        covariance H P H^T (Eq. 34); None if the clone is not at ``t_from_s`` or the time is unknown."""
+        covariance H P H^T (Eq. 34), in the VO's own scale where the VO-scale state is on; None if the clone
+        is not at ``t_from_s`` or the time is unknown."""
         xp = self.state_at(t_to_s)
         if xp is None:
             return None
@@ -271,7 +275,7 @@ class Ekf:
             return None
         dR, dp = predict_relative(x)
         H = vo_relative_jacobian(x, np.zeros(3))
-        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, dp, H @ P @ H.T)
+        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, (1.0 + x.s_vo) * dp, H @ P @ H.T)
         return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior")
 
     def state_at(self, t_s: float) -> tuple[NavState, np.ndarray] | None:
@@ -323,6 +327,7 @@ class Ekf:
             self.config.init,
             self._baro_bias_sigma_m,
             self._gps_bias_sigma_m,
+            self._vo_scale_sigma,
         )
         self._align = []
         if self._baro_align:

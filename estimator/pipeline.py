@@ -81,8 +81,9 @@ def run_estimator(
 
     ImuSample -> propagate; GpsFix, BaroSample -> updates (delayed path when older than the newest state);
     RelativePose -> VO update at t_to_s, then clone there; StereoFrame -> with an ``odometry`` only:
-    ``prior = ekf.predict_relative_pose(t_prev, t_frame)``, ``meas = odometry.process(frame, prior)``, VO
-    update, and the clone re-set at every frame time (so the VO's previous frame is the clone time).
+    ``prior = ekf.predict_relative_pose(odometry.anchor_t_s, t_frame)``, ``meas = odometry.process(frame,
+    prior)``, VO update (then the clone re-set there), and the clone also re-set where the odometry takes a
+    new anchor without a measurement, so the clone is always at the odometry's anchor.
 
     ``timing`` (µs unless named _ms): ``imu_us_median`` (propagation of one sample),
     ``us_per_imu_median`` / ``us_per_imu_mean`` (all EKF work incl. updates and re-integration per IMU
@@ -125,16 +126,17 @@ def run_estimator(
             if not math.isfinite(rec.t_s) or (prev_frame_t is not None and rec.t_s <= prev_frame_t):
                 ekf.count("frame_nan" if not math.isfinite(rec.t_s) else "frame_out_of_order")
                 continue
-            prior = ekf.predict_relative_pose(prev_frame_t, rec.t_s) if prev_frame_t is not None else None
+            anchor_t = odometry.anchor_t_s
+            prior = ekf.predict_relative_pose(anchor_t, rec.t_s) if anchor_t is not None else None
             t_vo, c_vo = clock(), cpu_clock()
             meas = odometry.process(rec, prior)
             cpu_vo += cpu_clock() - c_vo
             cost["frame"].append(clock() - t_vo)
             t0 += clock() - t_vo  # EKF time only
             if meas is not None:
-                ekf.process_relative_pose(meas)
-            if meas is None or meas.t_to_s != rec.t_s:
-                ekf.clone_at(rec.t_s)
+                ekf.process_relative_pose(meas)  # re-clones at meas.t_to_s
+            if odometry.anchor_t_s == rec.t_s and (meas is None or meas.t_to_s != rec.t_s):
+                ekf.clone_at(rec.t_s)  # a new anchor without a measurement (first frame, tracking re-started)
             prev_frame_t = rec.t_s
             sensor = "vo"
         else:

@@ -27,7 +27,8 @@ from estimator.state import IDX, NavState
 
 _L_NG = slice(0, 3)  # columns of L for the gyro noise n_g (W of Eq. 23: n_g, n_a, r_g, r_a, baro random walk)
 _L_GPS = slice(13, 15)  # columns of L for the GPS-error driving noise (north, east)
-_N_W = 15
+_L_VO_SCALE = 15  # column of L for the VO-scale random walk
+_N_W = 16
 
 
 def _step(
@@ -72,6 +73,7 @@ def _step(
         x.gps,
         x.b_baro_m,
         x.b_gps_m if gps_decay == 1.0 else x.b_gps_m * gps_decay,
+        x.s_vo,
     )
     return x_new, E, R, v, tuple(w)
 
@@ -111,8 +113,9 @@ class ErrorJacobians:
         sigma_baro_rw: float = 0.0,
         sigma_gps_m: float = 0.0,
         tau_gps_s: float = math.inf,
+        sigma_vo_scale_rw: float = 0.0,
     ) -> None:
-        n_w = _N_W  # W of Eq. 23, plus the optional baro-bias random walk and GPS-error driving noise
+        n_w = _N_W  # W of Eq. 23, plus the optional baro-bias and VO-scale random walks and GPS-error driving noise
         self.JL = np.zeros((IDX.dim, IDX.dim + n_w))
         self.J = self.JL[:, : IDX.dim]
         self.L = self.JL[:, IDX.dim :]
@@ -127,11 +130,13 @@ class ErrorJacobians:
         d = np.arange(3)
         self._J_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d])
         self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
+        rw_rows = [IDX.b_baro.start, IDX.s_vo.start]
         self._L_rows = np.concatenate(
-            [IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d, [IDX.b_baro.start]]
+            [IDX.theta.start + d, IDX.v.start + d, IDX.bg.start + d, IDX.ba.start + d, rw_rows]
         )
-        self._L_cols = np.arange(_L_GPS.start)  # the diagonal noise columns before the GPS-error block
-        self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
+        self._L_cols = np.r_[0 : _L_GPS.start, _L_VO_SCALE]  # the diagonal noise columns (all but the GPS block)
+        rw_sig = [sigma_baro_rw, sigma_vo_scale_rw]
+        self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), rw_sig)
 
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
             return (rows.start + r) * (IDX.dim + n_w) + col0 + cols.start + c

@@ -1,8 +1,10 @@
 """The EKF state: nominal values (``NavState``) and the named error-state layout of Eq. 19, 20 and 26.
 
-Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``, plus two optional slots beyond the
-paper, each inert (zero covariance) unless switched on: the barometer bias ``b_baro`` (``baro.bias_state``)
-and the north/east GPS position error ``b_gps`` (``gps.bias_state``, first-order Gauss-Markov).
+Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``, plus three optional slots beyond the
+paper, each inert (zero covariance) unless switched on: the barometer bias ``b_baro`` (``baro.bias_state``),
+the north/east GPS position error ``b_gps`` (``gps.bias_state``, first-order Gauss-Markov) and the VO's
+translation scale error ``s_vo`` (``vo.scale_state``, a random walk: the VO measures (1 + s_vo) times the
+true translation).
 Position ``p`` is the body (IMU) origin in nav (NED), ``dtheta`` the body-frame rotation error with
 R = R_hat exp([dtheta]x) (Eq. 20), ``v_b`` the body-frame velocity (Eq. 19), ``dbg``/``dba`` the bias errors,
 ``p_l``/``dtheta_l`` the cloned delayed pose. Slice through ``IDX`` only, never with raw indices.
@@ -19,7 +21,7 @@ from measurements import so3
 
 
 class _Index:
-    """Named slices of the error state: Eq. 26 (21) plus the optional baro-bias and GPS-error slots."""
+    """Named slices of the error state: Eq. 26 (21) plus the optional baro-bias, GPS-error and VO-scale slots."""
 
     __slots__ = ()
     p = slice(0, 3)
@@ -31,10 +33,11 @@ class _Index:
     theta_l = slice(18, 21)
     b_baro = slice(21, 22)  # optional barometer height bias (beyond the paper)
     b_gps = slice(22, 24)  # optional GPS position error, north/east (beyond the paper)
+    s_vo = slice(24, 25)  # optional VO translation scale error (beyond the paper)
     core = slice(0, 15)  # S of Eq. 19
     clone = slice(15, 21)  # (p_l, dtheta_l)
     pose = np.r_[0:6]  # (p, dtheta): the block that is cloned
-    dim = 24
+    dim = 25
     core_dim = 15
 
 
@@ -66,6 +69,7 @@ class NavState(NamedTuple):
     gps: GpsRecovery = GpsRecovery()  # GPS recovery policy book-keeping
     b_baro_m: float = 0.0  # barometer height bias estimate (optional state)
     b_gps_m: np.ndarray = np.zeros(2)  # (2,) GPS position error estimate north/east, m (optional state)
+    s_vo: float = 0.0  # VO translation scale error (optional state): measured = (1 + s_vo) true
 
     @property
     def v_n(self) -> np.ndarray:
@@ -90,6 +94,7 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
         x.gps,
         x.b_baro_m + d[IDX.b_baro.start],
         x.b_gps_m + dx[IDX.b_gps],
+        x.s_vo + d[IDX.s_vo.start],
     )
 
 
@@ -105,4 +110,5 @@ def local(x: NavState, y: NavState) -> np.ndarray:
     dx[IDX.theta_l] = so3.log(x.R_l.T @ y.R_l)
     dx[IDX.b_baro] = y.b_baro_m - x.b_baro_m
     dx[IDX.b_gps] = y.b_gps_m - x.b_gps_m
+    dx[IDX.s_vo] = y.s_vo - x.s_vo
     return dx

@@ -46,8 +46,10 @@ class StateHelper:
         baro_bias_random_walk: float = 0.0,
         gps_bias_sigma_m: float = 0.0,
         gps_bias_tau_s: float = math.inf,
+        vo_scale_random_walk: float = 0.0,
     ) -> None:
-        """``gps_bias_sigma_m``/``gps_bias_tau_s``: the GPS-error state's Gauss-Markov process (0/inf: off)."""
+        """``gps_bias_sigma_m``/``gps_bias_tau_s``: the GPS-error state's Gauss-Markov process (0/inf: off);
+        ``vo_scale_random_walk``: 1/sqrt(s) of the VO-scale state (0: constant)."""
         self.g_n = np.array([0.0, 0.0, imu.gravity_m_s2])
         self._jac = ErrorJacobians(
             imu.gyroscope_noise_density,
@@ -57,6 +59,7 @@ class StateHelper:
             baro_bias_random_walk,
             gps_bias_sigma_m,
             gps_bias_tau_s,
+            vo_scale_random_walk,
         )
         self._P_I = np.eye(self._jac.JL.shape[1])  # diag(P, I): the top-left block is overwritten per step
         self._min_eig = min_eigenvalue

@@ -65,6 +65,7 @@ class SyntheticConfig:
     vo_latency_s: float = 0.05
     vo_sigma_t_m: float = 0.02
     vo_sigma_r_rad: float = 0.002
+    vo_scale_error: float = 0.0  # the VO measures (1 + vo_scale_error) times the true translation
     T_bc: tuple[Row4, Row4, Row4, Row4] = _T_BC
     with_vo: bool = True
     with_gps: bool = True
@@ -271,7 +272,13 @@ def _vo(cfg: SyntheticConfig, rng: np.random.Generator) -> list[tuple[float, int
         noise = rng.normal(0.0, 1.0, 6) * np.sqrt(np.diag(cov))
         arrival = t[i] + cfg.vo_latency_s
         rp = RelativePose(
-            float(t[i - 1]), float(t[i]), R_rel @ so3.exp(noise[3:]), p_rel + noise[:3], cov, arrival, "ideal"
+            float(t[i - 1]),
+            float(t[i]),
+            R_rel @ so3.exp(noise[3:]),
+            (1.0 + cfg.vo_scale_error) * p_rel + noise[:3],
+            cov,
+            arrival,
+            "ideal",
         )
         out.append((arrival, 3, rp))
     return out

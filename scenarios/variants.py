@@ -54,6 +54,10 @@ class _RecordingOdometry:
         self.frames: list[StereoFrame] = []
         self.features_px: dict[float, np.ndarray] = {}
 
+    @property
+    def anchor_t_s(self) -> float | None:
+        return self.vo.anchor_t_s
+
     def process(self, frame: StereoFrame, prior: RelativePose | None) -> RelativePose | None:
         out = self.vo.process(frame, prior)
         if out is not None:
@@ -104,7 +108,7 @@ def run_vo_only_variant(
     T_bc = np.asarray(ekf.vo.T_bc)
     tee = _Tee(frames)
     priors = _gyro_priors(ds.imu, tee, T_bc, ekf)
-    odometry = LongRangeStereoVO(vo)
+    odometry = LongRangeStereoVO(replace(vo, relative_to="previous_frame"))  # chained frame by frame
     t0 = time.perf_counter()
     traj = run_vo_only(tee, odometry, T_nc0, priors)
     wall = time.perf_counter() - t0

@@ -10,6 +10,9 @@ Deviations from Eq. 33-35 (DESIGN.md §5, checked by the numerical-Jacobian test
   same residual expressed in the clone frame at r = 0.
 - Eq. 34's ``0_{3x12}`` / ``-I_{3x6}`` are read against the state order of Eq. 26: the translation row is
   (R_l^T, 0, 0, 0, 0, -R_l^T, [R_l^T (p - p_l)]x) (Eq. 32).
+- Beyond the paper, with the optional VO-scale state s (``vo.scale_state``) the measured translation is
+  (1 + s) dp: the translation rows are scaled by (1 + s) and gain dp in the s column (s = 0 and inert when
+  the state is off, which gives Eq. 32-34 exactly).
 """
 
 from __future__ import annotations
@@ -34,9 +37,11 @@ def vo_relative_jacobian(x: NavState, r_theta: np.ndarray) -> np.ndarray:
 
 def _jacobian(x: NavState, dR: np.ndarray, dp: np.ndarray, r_theta: np.ndarray) -> np.ndarray:
     H = np.zeros((6, IDX.dim))
-    H[0:3, IDX.p] = x.R_l.T
-    H[0:3, IDX.p_l] = -x.R_l.T
-    H[0:3, IDX.theta_l] = so3.skew(dp)
+    k = 1.0 + x.s_vo
+    H[0:3, IDX.p] = k * x.R_l.T
+    H[0:3, IDX.p_l] = -k * x.R_l.T
+    H[0:3, IDX.theta_l] = k * so3.skew(dp)
+    H[0:3, IDX.s_vo.start] = dp
     Jinv = right_jacobian_inv(-r_theta)
     H[3:6, IDX.theta] = Jinv
     H[3:6, IDX.theta_l] = -Jinv @ dR.T
@@ -49,7 +54,7 @@ def vo_relative_model(
     """Residual of Eq. 35 and H of Eq. 34 for a body-frame relative pose with covariance (trans, rot)."""
     dR, dp = predict_relative(x)
     r_theta = log_vec(dR.T @ R_b0b1)
-    r = np.concatenate([p_b0b1 - dp, r_theta])
+    r = np.concatenate([p_b0b1 - (1.0 + x.s_vo) * dp, r_theta])
     return MeasurementModel("vo", t_s, r, _jacobian(x, dR, dp, r_theta), cov_b, gate)
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import cv2
@@ -44,7 +45,7 @@ def time_frames(frames: list[StereoFrame], config: VoConfig) -> dict:
 def drift(altitude_m: float, n_frames: int, config: VoConfig, seed: int = 3) -> dict:
     """Final position error of the chained VO-only trajectory, % of the distance flown (no prior)."""
     seq = make_sequence(altitude_m, n_frames, seed=seed)
-    traj = run_vo_only(seq.frames, LongRangeStereoVO(config), seq.T_wc[0])
+    traj = run_vo_only(seq.frames, LongRangeStereoVO(replace(config, relative_to="previous_frame")), seq.T_wc[0])
     dist = float(np.sum(np.linalg.norm(np.diff(seq.T_wc[:, :3, 3], axis=0), axis=1)))
     err = np.linalg.norm(traj.T_wc[:, :3, 3] - seq.T_wc[:, :3, 3], axis=1)
     return {"distance_m": dist, "final_pct": 100 * err[-1] / dist, "max_pct": 100 * err.max() / dist,
@@ -66,7 +67,7 @@ def prior_leak(
     cov = np.diag([sigma_m**2] * 3 + [0.002**2] * 3)
     runs = []
     for scale in (1.0, 1.0 + bias):
-        vo, outs = LongRangeStereoVO(config), []
+        vo, outs = LongRangeStereoVO(replace(config, relative_to="previous_frame")), []  # an answer per frame
         for k, f in enumerate(seq.frames):
             T = relative_pose(seq.T_wc, k) if k else None
             prior = None if T is None else RelativePose(
@@ -89,33 +90,50 @@ def prior_leak(
             "sigma_along_m": float(np.mean(sig)), "frames": len(dist)}  # fmt: skip
 
 
-def windowed_nees(altitude_m: float, n_frames: int, windows: tuple[int, ...], seed: int) -> dict[int, tuple]:
-    """Mean NEES (translation, rotation; 3 each if consistent) of the VO's relative poses chained over each
-    window, against the covariance compounded to first order, on one synthetic sequence (prior: the truth
-    with 1 cm / 2 mrad noise). Windows start every quarter window; returns {window: (nees_t, nees_r, n)}."""
+def windowed_nees(
+    altitude_m: float, n_frames: int, windows: tuple[int, ...], seed: int, config: VoConfig | None = None
+) -> dict[int, tuple]:
+    """Mean NEES (translation, rotation; 3 each if consistent) of the VO's relative poses chained over windows
+    of at least w frames, against the covariance compounded to first order, on one synthetic sequence (prior:
+    the truth from the VO's anchor, with 1 cm / 2 mrad noise). A window is a run of consecutive measurements
+    (each starting where the last ended) from one measurement's start; windows start at every measurement for
+    w = 1 and at every quarter window beyond. Returns {w: (nees_t, nees_r, number of windows, mean frames)}."""
     seq = make_sequence(altitude_m, n_frames, seed=seed)
-    vo, rng, outs = LongRangeStereoVO(VoConfig()), np.random.default_rng(seed), []
+    vo, rng = LongRangeStereoVO(config or VoConfig()), np.random.default_rng(seed)
+    index = {f.t_s: k for k, f in enumerate(seq.frames)}
+    links: list[tuple[int, int, RelativePose]] = []  # (anchor frame, frame, measurement)
     for k, f in enumerate(seq.frames):
-        prior = noisy_prior(relative_pose(seq.T_wc, k), seq.frames[k - 1].t_s, f.t_s, 0.01, 0.002, rng) if k else None
-        outs.append(vo.process(f, prior))
+        a = index[vo.anchor_t_s] if vo.anchor_t_s is not None else None
+        T_ak = None if a is None else np.linalg.inv(seq.T_wc[a]) @ seq.T_wc[k]
+        out = vo.process(f, None if T_ak is None else noisy_prior(T_ak, seq.frames[a].t_s, f.t_s, 0.01, 0.002, rng))
+        if out is not None:
+            links.append((index[out.t_from_s], k, out))
     res = {}
     for w in (w for w in windows if w < n_frames):
-        nees_t, nees_r = [], []
-        for i in range(0, n_frames - w, max(1, w // 4)):
-            chain = outs[i + 1 : i + w + 1]
-            if any(o is None for o in chain):
+        nees_t, nees_r, spans = [], [], []
+        next_start = 0
+        for i, (k0, _, _) in enumerate(links):
+            if k0 < next_start:
                 continue
-            R, p, P = np.eye(3), np.zeros(3), np.zeros((6, 6))
-            for o in chain:  # (p, theta) error with R = R_hat exp(theta), as RelativePose.cov
-                F, G = np.eye(6), np.eye(6)
+            R, p, P, k = np.eye(3), np.zeros(3), np.zeros((6, 6)), k0
+            for a, k1, o in links[i:]:
+                if a != k:  # a tracking loss: the chain is broken
+                    break
+                F, G = np.eye(6), np.eye(6)  # (p, theta) error with R = R_hat exp(theta), as RelativePose.cov
                 F[:3, 3:], F[3:, 3:], G[:3, :3] = -R @ so3.skew(o.p_c0c1_m), o.R_c0c1.T, R
                 P = F @ P @ F.T + G @ o.cov @ G.T
-                p, R = p + R @ o.p_c0c1_m, R @ o.R_c0c1
-            T = np.linalg.inv(seq.T_wc[i]) @ seq.T_wc[i + w]
+                p, R, k = p + R @ o.p_c0c1_m, R @ o.R_c0c1, k1
+                if k - k0 >= w:
+                    break
+            if k - k0 < w:
+                continue
+            T = np.linalg.inv(seq.T_wc[k0]) @ seq.T_wc[k]
             e_t, e_r = T[:3, 3] - p, so3.log(R.T @ T[:3, :3])
             nees_t.append(e_t @ np.linalg.solve(P[:3, :3], e_t))
             nees_r.append(e_r @ np.linalg.solve(P[3:, 3:], e_r))
-        res[w] = (float(np.mean(nees_t)), float(np.mean(nees_r)), len(nees_t))
+            spans.append(k - k0)
+            next_start = k0 + (w // 4 if w > 1 else 1)
+        res[w] = (float(np.mean(nees_t)), float(np.mean(nees_r)), len(nees_t), float(np.mean(spans)))
     return res
 
 
@@ -133,6 +151,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--prior-leak", action="store_true", help="share of a 1 %% prior bias in the VO's answer")
     ap.add_argument("--windowed", action="store_true", help="windowed NEES at 12 m and 130 m, seeds 1 and 2")
     ap.add_argument("--subpixel", choices=("linear", "bspline"), default="linear", help="sub-pixel refinement timed")
+    ap.add_argument(
+        "--relative-to", choices=("keyframe", "previous_frame"), default="keyframe", help="--windowed: measurements"
+    )
     args = ap.parse_args(argv)
     if args.frames < 2:
         ap.error(f"--frames must be at least 2, got {args.frames}")
@@ -149,8 +170,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.windowed:
         for alt in (12.0, 130.0):
             for seed in (1, 2):
-                r = windowed_nees(alt, args.frames, (1, 10, 30, 100, 300), seed)
-                parts = "; ".join(f"{w}: {t:.2f} / {q:.2f} (n {n})" for w, (t, q, n) in r.items())
+                cfg = VoConfig(relative_to=args.relative_to, subpixel=args.subpixel)
+                r = windowed_nees(alt, args.frames, (1, 10, 30, 100, 300), seed, cfg)
+                parts = "; ".join(f"{w}: {t:.2f} / {q:.2f} (n {n}, {f:.0f} fr)" for w, (t, q, n, f) in r.items())
                 print(f"windowed NEES translation / rotation {alt:.0f} m seed {seed}: {parts}")
         return 0
     if args.prior_leak:

@@ -19,6 +19,11 @@ class VoConfig:
     """
 
     long_range: bool = True
+    # What each measurement is relative to (issue 11, Sec. 2): "previous_frame", the paper's frame-to-frame
+    # measurement (Sec. 4.3); or "keyframe", one relative pose per keyframe from the previous keyframe (the EKF's
+    # clone held at the anchor keyframe in between), an ablation that was less accurate in the ci_* campaigns
+    # (docs/tuning.md). The scale error the frames share is the EKF's optional VO-scale state's job.
+    relative_to: str = field(default="previous_frame", metadata={"choices": ("previous_frame", "keyframe")})
     # features and matching
     grid_cols: int = field(default=8, metadata=_r(1, 64))
     grid_rows: int = field(default=6, metadata=_r(1, 64))

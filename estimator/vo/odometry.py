@@ -4,8 +4,10 @@ Per frame: guided KLT of every landmark from its IMU-predicted position (Sec. 3.
 along rows, motion-only LM with the IMU-integral constraint (Eq. 8-14), the inverse-depth filter for
 candidates (Sec. 3.3), and on keyframes multi-view triangulation (Sec. 3.2), local BA (Sec. 3.4) and new
 features, triangulated by the static baseline in stereo mode or queued as candidates in long-range mode
-(Sec. 3.1). Returns the relative pose from the previous frame, or None on tracking loss (then it
-re-initialises and counts the event in ``tracking_losses``).
+(Sec. 3.1). Returns the relative pose from its anchor: the previous keyframe at each new keyframe
+(``relative_to: keyframe``, the default, issue 11 Sec. 2) or the previous frame at every frame
+(``previous_frame``, the paper's Sec. 4.3); None at the frames in between, and on tracking loss (then it
+re-initialises, takes the frame as its new anchor and counts the event in ``tracking_losses``).
 """
 
 from __future__ import annotations
@@ -33,7 +35,8 @@ STAGES = ("detection", "stereo_matching", "tracking", "optimisation", "mapping")
 
 
 class LongRangeStereoVO:
-    """Implements ``estimator.odometry.FrameOdometry``: ``process(frame, prior) -> RelativePose | None``.
+    """Implements ``estimator.odometry.FrameOdometry``: ``process(frame, prior) -> RelativePose | None``, with
+    ``prior`` and the answer relative to ``anchor_t_s``.
 
     Output ``counts``: ``features`` tracked plus newly detected in this frame, ``matches`` inliers with a
     right-image match, ``inliers`` of the pose optimisation, ``map_points`` converged/triangulated landmarks
@@ -54,23 +57,29 @@ class LongRangeStereoVO:
         )
         self._lost = False
         self._prev_left: np.ndarray | None = None
-        self._t_prev = 0.0
         self._T_mc = np.eye(4)
-        self._cov_X: np.ndarray | None = None
         self._T_rel_last = np.eye(4)
+        self._anchor: tuple[float, np.ndarray, np.ndarray | None] = (0.0, np.eye(4), None)  # t_s, T_mc, cov_X
         self._next_kf_id = 0
         self._frames_since_kf = 0
         self._kf_landmarks = 0
         self._kf_p_m = np.zeros(3)
 
     # ------------------------------------------------------------------ public
+    @property
+    def anchor_t_s(self) -> float | None:
+        """Time of the frame the next answer (and its prior) is relative to; None before the first frame."""
+        return None if self._prev_left is None else self._anchor[0]
+
     def process(self, frame: StereoFrame, prior: RelativePose | None) -> RelativePose | None:
-        """Relative pose of the left camera from the previous frame to ``frame`` (None: first frame or lost)."""
+        """Relative pose of the left camera from ``anchor_t_s`` to ``frame`` (None: no measurement here)."""
         _validate(frame)
+        if prior is not None and abs(prior.t_from_s - self._anchor[0]) > 1e-6:
+            raise ValueError(f"prior.t_from_s {prior.t_from_s!r}: a prior starts at anchor_t_s {self._anchor[0]!r}")
         self.frames += 1
         cam = StereoCamera.from_calibration(frame.calib)
-        out = None if self._prev_left is None else self._track(frame, cam, prior)
-        if out is None:
+        tracked, out = (False, None) if self._prev_left is None else self._track(frame, cam, prior)
+        if not tracked:
             if self._prev_left is not None and not self._lost:
                 self.tracking_losses += 1
             self._lost = self._prev_left is not None
@@ -78,7 +87,6 @@ class LongRangeStereoVO:
         else:
             self._lost = False
         self._prev_left = frame.left
-        self._t_prev = frame.t_s
         return out
 
     # ------------------------------------------------------------------ internals
@@ -91,36 +99,42 @@ class LongRangeStereoVO:
     def _initialise(self, frame: StereoFrame, cam: StereoCamera) -> None:
         self.map.clear()
         self._T_mc = np.eye(4)
-        self._cov_X = None
+        self._anchor = (frame.t_s, np.eye(4), None)
         empty = np.zeros(0, dtype=int)
         no_obs = (empty, np.zeros((0, 3)), np.zeros(0, dtype=bool))
         self._insert_keyframe(frame, cam, np.eye(4), np.zeros((6, 6)), *no_obs, initial=True)
 
-    def _track(self, frame: StereoFrame, cam: StereoCamera, prior: RelativePose | None) -> RelativePose | None:
+    def _track(
+        self, frame: StereoFrame, cam: StereoCamera, prior: RelativePose | None
+    ) -> tuple[bool, RelativePose | None]:
+        """(tracked, measurement): False on tracking loss; the measurement is None between keyframes."""
+        lost = (False, None)
         c, m = self.config, self.map
         slots = m.slots
         if len(slots) < c.min_inliers:
-            return None
-        T_c0m = inv_T(self._T_mc)
+            return lost
+        t_anchor, T_mc_anchor, cov_X_anchor = self._anchor
         pose_prior = (
-            prior_in_tracking_chart(prior, T_c0m, c.prior_floor_sigma_m, c.prior_floor_sigma_rad)
+            prior_in_tracking_chart(prior, inv_T(T_mc_anchor), c.prior_floor_sigma_m, c.prior_floor_sigma_rad)
             if prior is not None
             else None
         )
         T_c1m_pred = (
-            make_T(pose_prior.R_cm, pose_prior.t_cm) if pose_prior is not None else inv_T(self._T_rel_last) @ T_c0m
+            make_T(pose_prior.R_cm, pose_prior.t_cm)
+            if pose_prior is not None
+            else inv_T(self._T_rel_last) @ inv_T(self._T_mc)  # constant velocity from the previous frame
         )
         R0, t0 = T_c1m_pred[:3, :3], T_c1m_pred[:3, 3]
         idx, obs, has_right, disparity = self._match_landmarks(frame, cam, slots, R0, t0)
         if len(idx) < c.min_inliers:
-            return None
+            return lost
         with self._timer("optimisation"):
             res = track_pose(
                 cam, m.P_m[idx], obs, has_right, R0, t0, self._params, m.cov_m[idx], pose_prior, c.long_range
             )
         n_inliers = int(res.inliers.sum())
         if n_inliers < c.min_inliers or not np.all(np.isfinite(res.cov)):
-            return None
+            return lost
         T_mc = inv_T(make_T(res.R_cm, res.t_cm))
         keep = idx[res.inliers]
         m.remove(np.setdiff1d(slots, keep))
@@ -132,13 +146,17 @@ class LongRangeStereoVO:
         depth = (m.P_m[keep] @ res.R_cm.T + res.t_cm)[:, 2]
         median_depth = float(np.median(depth[m.is_map[keep]])) if m.is_map[keep].any() else float(np.median(depth))
         self._set_mode(median_depth / cam.baseline_m)
-        T_c0c1 = inv_T(self._T_mc) @ T_mc
-        cov = relative_cov(T_c0c1, res.cov, self._cov_X)
         self._frames_since_kf += 1
         n_new = 0
-        if self._need_keyframe(len(keep), T_mc, median_depth):
+        keyframe = self._need_keyframe(len(keep), T_mc, median_depth)
+        if keyframe:
             n_new = self._insert_keyframe(frame, cam, T_mc, res.cov, keep, obs, has_right)
-        self._T_mc, self._cov_X, self._T_rel_last = T_mc, res.cov, T_c0c1
+        self._T_rel_last, self._T_mc = inv_T(self._T_mc) @ T_mc, T_mc
+        if not keyframe and c.relative_to == "keyframe":
+            return True, None
+        T_ac = inv_T(T_mc_anchor) @ T_mc
+        cov = relative_cov(T_ac, res.cov, cov_X_anchor)
+        self._anchor = (frame.t_s, T_mc, res.cov)
         counts = {
             "features": int(len(idx) + n_new),
             "matches": int(has_right.sum()),
@@ -146,8 +164,8 @@ class LongRangeStereoVO:
             "map_points": int(m.is_map[m.alive].sum()),
             "keyframes": len(m.keyframes),
         }
-        return RelativePose(
-            t_from_s=self._t_prev, t_to_s=frame.t_s, R_c0c1=T_c0c1[:3, :3], p_c0c1_m=T_c0c1[:3, 3], cov=cov,
+        return True, RelativePose(
+            t_from_s=t_anchor, t_to_s=frame.t_s, R_c0c1=T_ac[:3, :3], p_c0c1_m=T_ac[:3, 3], cov=cov,
             t_arrival_s=frame.t_arrival_s, mode=self.mode, counts=counts,
         )  # fmt: skip
 

@@ -41,6 +41,8 @@ def run_vo_only(
 ) -> VoTrajectory:
     """Run ``odometry`` over ``frames`` and chain T_wc(k) = T_wc(k-1) T_c0c1(k) from the initial pose ``T_wc0``.
 
+    The odometry must answer frame to frame (``VoConfig(relative_to="previous_frame")``).
+
     ``priors`` yields one prior per frame (the first is ignored), e.g. from ``gyro_prior``; None: no prior.
     Where the VO loses track, the last relative motion is repeated and the frame is marked invalid.
     """
@@ -51,6 +53,11 @@ def run_vo_only(
     for k, frame in enumerate(frames):
         prior = next(prior_iter) if prior_iter is not None else None
         out = odometry.process(frame, prior if k > 0 else None)
+        if out is not None and out.t_from_s != t[-1]:
+            raise ValueError(
+                f"run_vo_only chains frame-to-frame relative poses, got one from {out.t_from_s} to {out.t_to_s}: "
+                "use an odometry with relative_to: previous_frame"
+            )
         if out is not None:
             T_step = np.eye(4)
             T_step[:3, :3], T_step[:3, 3] = out.R_c0c1, out.p_c0c1_m

@@ -51,7 +51,9 @@ def test_gauss_markov_block_of_transition_and_noise() -> None:
     x1, E = integrate(x, gyro, accel, dt, G_N, gps_tau_s=TAU_B)
     jac = ErrorJacobians(1e-3, 1e-2, 1e-4, 1e-3, 0.0, SIGMA_B, TAU_B)
     jac.fill(x.R_nb, x.v_b, x1.omega_b, E, dt, G_N)
-    num = _numerical_jacobian(lambda d: local(x1, integrate(retract(x, d), gyro, accel, dt, G_N, None, TAU_B)[0]), 24)
+    num = _numerical_jacobian(
+        lambda d: local(x1, integrate(retract(x, d), gyro, accel, dt, G_N, None, TAU_B)[0]), IDX.dim
+    )
     phi = math.exp(-dt / TAU_B)
     np.testing.assert_allclose(num[IDX.b_gps, IDX.b_gps], phi * np.eye(2), atol=1e-8)
     np.testing.assert_allclose(jac.J[IDX.b_gps, IDX.b_gps], phi * np.eye(2), rtol=1e-15)

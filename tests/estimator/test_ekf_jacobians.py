@@ -104,8 +104,10 @@ def test_noise_jacobian_eq24() -> None:
     np.testing.assert_allclose(J_W[IDX.ba, 9:12], dt * np.eye(3))
 
 
-def test_vo_relative_jacobian_eq32_34() -> None:
-    x = _state(5)
+@pytest.mark.parametrize("s_vo", [0.0, 0.013])
+def test_vo_relative_jacobian_eq32_34(s_vo: float) -> None:
+    """Eq. 32-34, and with the optional VO-scale state (s_vo != 0) its (1 + s) rows and the s column."""
+    x = _state(5)._replace(s_vo=s_vo)
     rng = np.random.default_rng(5)
     z_R = x.R_l.T @ x.R_nb @ so3.exp(np.array([0.2, -0.3, 0.25]))  # far from the prediction: J_r matters
     z_p = x.R_l.T @ (x.p_n - x.p_l) + rng.normal(0, 0.5, 3)
@@ -115,6 +117,20 @@ def test_vo_relative_jacobian_eq32_34() -> None:
         return vo_relative_model(retract(x, d), z_R, z_p, np.eye(6), 0.0, 1e9).residual
 
     np.testing.assert_allclose(m.H, -_numerical_jacobian(residual, IDX.dim), atol=1e-6)
+    assert np.abs(m.H[:3, IDX.s_vo.start]).max() > 0.1  # the scale column is live
+
+
+def test_vo_scale_random_walk_enters_the_noise_jacobian() -> None:
+    """The VO-scale slot is constant in J_S and driven by its random walk in L (0: inert)."""
+    x = _state(6)
+    gyro, accel, dt = np.array([0.2, 0.1, -0.4]), np.array([0.5, 0.3, -9.7]), 1e-2
+    x1, E = integrate(x._replace(s_vo=0.02), gyro, accel, dt, G_N)
+    assert x1.s_vo == 0.02
+    for rw in (0.0, 3e-4):
+        jac = ErrorJacobians(1e-3, 1e-2, 1e-4, 1e-3, sigma_vo_scale_rw=rw)
+        jac.fill(x.R_nb, x.v_b, x1.omega_b, E, dt, G_N)
+        assert jac.J[IDX.s_vo, IDX.s_vo] == 1.0 and np.count_nonzero(jac.J[IDX.s_vo]) == 1
+        np.testing.assert_allclose((jac.L @ jac.L.T)[IDX.s_vo, IDX.s_vo], rw**2 * dt)
 
 
 def test_vo_pseudo_absolute_jacobian() -> None:

@@ -4,6 +4,7 @@ and the pseudo-absolute VO mode's overconfidence (Sec. 5.3, Fig. 16)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from estimator.bench import matching_config
 from estimator.config import EkfConfig
@@ -15,14 +16,23 @@ from measurements.config import load, merge, to_dict
 
 
 class TruthOdometry:
-    """An ideal VO (FrameOdometry): the true camera motion since the previous frame, lost every 7th frame."""
+    """An ideal VO (FrameOdometry): the true camera motion since its anchor, lost every 7th frame.
 
-    def __init__(self, sc: SyntheticConfig) -> None:
-        self.sc = sc
+    ``every`` = 1: frame to frame (the anchor is the previous frame); ``every`` = k: a keyframe odometry that
+    answers at every k-th frame, relative to the last answered (or re-started) frame.
+    """
+
+    def __init__(self, sc: SyntheticConfig, every: int = 1) -> None:
+        self.sc, self.every = sc, every
         T_bc = np.asarray(sc.T_bc)
         self.R_bc, self.t_bc = T_bc[:3, :3], T_bc[:3, 3]
         self.calls: list[tuple[float, RelativePose | None]] = []
-        self.prev_t: float | None = None
+        self.anchors: list[float | None] = []  # anchor_t_s when each frame came
+        self._anchor: float | None = None
+
+    @property
+    def anchor_t_s(self) -> float | None:
+        return self._anchor
 
     def camera_pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         k = kinematics(np.array([t]), self.sc)
@@ -30,12 +40,17 @@ class TruthOdometry:
 
     def process(self, frame: StereoFrame, prior: RelativePose | None) -> RelativePose | None:
         self.calls.append((frame.t_s, prior))
-        prev, self.prev_t = self.prev_t, frame.t_s
-        if prev is None or len(self.calls) % 7 == 0:
+        self.anchors.append(self._anchor)
+        n, anchor = len(self.calls), self._anchor
+        if anchor is None or n % 7 == 0:
+            self._anchor = frame.t_s  # (re-)start here
             return None
-        (R0, p0), (R1, p1) = self.camera_pose(prev), self.camera_pose(frame.t_s)
+        if n % self.every:
+            return None
+        self._anchor = frame.t_s
+        (R0, p0), (R1, p1) = self.camera_pose(anchor), self.camera_pose(frame.t_s)
         cov = np.diag([0.01**2] * 3 + [1e-3**2] * 3)
-        return RelativePose(prev, frame.t_s, R0.T @ R1, R0.T @ (p1 - p0), cov, mode="ideal")
+        return RelativePose(anchor, frame.t_s, R0.T @ R1, R0.T @ (p1 - p0), cov, mode="ideal")
 
 
 def _key(r) -> tuple[float, int]:
@@ -44,7 +59,8 @@ def _key(r) -> tuple[float, int]:
     return getattr(r, "t_arrival_s", r.t_s), 0 if not hasattr(r, "t_arrival_s") else 1
 
 
-def test_stereo_frames_go_through_odometry_with_prior_and_clone_rule() -> None:
+@pytest.mark.parametrize("every", [1, 3])
+def test_stereo_frames_go_through_odometry_with_prior_and_clone_rule(every: int) -> None:
     sc = SyntheticConfig(duration_s=10.0, seed=5, with_vo=False)
     flight = generate(sc)
     calib = StereoCalibration(4, 2, 100.0, 100.0, 2.0, 1.0, 0.4, np.asarray(sc.T_bc))
@@ -53,20 +69,21 @@ def test_stereo_frames_go_through_odometry_with_prior_and_clone_rule() -> None:
     records = sorted([*flight.records, *frames], key=_key)
     i = next(k for k, r in enumerate(records) if isinstance(r, StereoFrame) and r.t_s > 5.0)
     records.insert(i + 1, records[i])  # a repeated frame is refused before it reaches the odometry
-    odo = TruthOdometry(sc)
+    odo = TruthOdometry(sc, every)
     result = run_estimator(records, matching_config(sc), odometry=odo)
-    priors = [(t, p) for t, p in odo.calls if p is not None]
+    priors = [(t, p, a) for (t, p), a in zip(odo.calls, odo.anchors, strict=True) if p is not None]
     assert len(priors) > 80
-    times = [t for t, _ in odo.calls]
-    for t, prior in priors:
-        # the prior covers previous frame -> this frame: the clone was re-set at every frame, lost or not
-        assert prior.t_to_s == t and prior.t_from_s == times[times.index(t) - 1]
+    for t, prior, anchor in priors:
+        # the prior covers anchor -> this frame: the clone is kept at the odometry's anchor
+        assert prior.t_to_s == t and prior.t_from_s == anchor
         R_true, p_true = odo.camera_pose(prior.t_from_s)
         R1, p1 = odo.camera_pose(t)
         d = np.concatenate([prior.p_c0c1_m - R_true.T @ (p1 - p_true), so3.log((R_true.T @ R1).T @ prior.R_c0c1)])
         assert float(d @ np.linalg.solve(prior.cov, d)) < 50.0  # the IMU prior is consistent with the truth
+    if every > 1:
+        assert any(a != odo.calls[k - 1][0] for k, (_, _, a) in enumerate(priors) if k)  # anchors held over frames
     vo = [u for u in result.updates if u.sensor == "vo"]
-    assert sum(u.accepted for u in vo) > 60
+    assert sum(u.accepted for u in vo) > 60 // every
     assert not any(u.reason == "clone_mismatch" for u in vo[2:])
     assert result.timing["vo_ms_per_frame_median"] > 0
     assert result.counters["frame_out_of_order"] == 1

@@ -6,13 +6,14 @@ Measured on these sequences (no prior), translation error as % of the per-frame 
 """
 
 import dataclasses
+import itertools
 
 import numpy as np
 import pytest
 
 from estimator.vo import LongRangeStereoVO, VoConfig
 from estimator.vo.bench import prior_leak
-from estimator.vo.synthetic import SyntheticSequence, make_sequence, noisy_prior, relative_pose
+from estimator.vo.synthetic import SyntheticSequence, make_sequence, noisy_prior
 from measurements import so3
 from measurements.config import ConfigError, load
 
@@ -22,15 +23,17 @@ def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, fra
     rng = np.random.default_rng(5)
     frames = frames if frames is not None else seq.frames
     outs, t_err, r_err, dist, nees = [], [], [], [], []
+    index = {f.t_s: k for k, f in enumerate(frames)}
     for k, frame in enumerate(frames):
-        prior = None
-        if with_prior and k > 0:
-            prior = noisy_prior(relative_pose(seq.T_wc, k), frames[k - 1].t_s, frame.t_s, 0.05, 0.002, rng)
+        prior, a = None, vo.anchor_t_s
+        if with_prior and a is not None:
+            T_ak = np.linalg.inv(seq.T_wc[index[a]]) @ seq.T_wc[k]
+            prior = noisy_prior(T_ak, a, frame.t_s, 0.05, 0.002, rng)
         out = vo.process(frame, prior)
         outs.append(out)
         if out is None:
             continue
-        T = relative_pose(seq.T_wc, k)
+        T = np.linalg.inv(seq.T_wc[index[out.t_from_s]]) @ seq.T_wc[k]
         e = np.concatenate([out.p_c0c1_m - T[:3, 3], so3.log(T[:3, :3].T @ out.R_c0c1)])
         t_err.append(np.linalg.norm(e[:3]))
         r_err.append(np.linalg.norm(e[3:]))
@@ -45,7 +48,7 @@ def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, fra
 
 
 def test_low_altitude_stereo_mode_accuracy(low_sequence: SyntheticSequence) -> None:
-    vo, outs, s = _run(low_sequence, VoConfig())
+    vo, outs, s = _run(low_sequence, VoConfig(relative_to="previous_frame"))
     assert outs[0] is None and all(o is not None for o in outs[1:])
     assert {o.mode for o in outs[1:]} == {"stereo"}
     assert s["rel_trans"] < 0.02 and s["rot_deg"] < 0.05
@@ -55,8 +58,8 @@ def test_low_altitude_stereo_mode_accuracy(low_sequence: SyntheticSequence) -> N
 
 
 def test_high_altitude_long_range_accuracy_and_beats_static(high_sequence: SyntheticSequence) -> None:
-    _, outs, lr = _run(high_sequence, VoConfig())
-    _, _, st = _run(high_sequence, VoConfig(long_range=False))
+    _, outs, lr = _run(high_sequence, VoConfig(relative_to="previous_frame"))
+    _, _, st = _run(high_sequence, VoConfig(long_range=False, relative_to="previous_frame"))
     assert {o.mode for o in outs[1:]} == {"long_range"}
     assert outs[-1].counts["map_points"] > 50  # candidates converged or were triangulated into the map
     assert lr["rel_trans"] < 0.05 and lr["rot_deg"] < 0.05
@@ -65,7 +68,9 @@ def test_high_altitude_long_range_accuracy_and_beats_static(high_sequence: Synth
 
 
 def test_prior_is_used(high_sequence: SyntheticSequence) -> None:
-    _, outs, s = _run(high_sequence, VoConfig(), with_prior=True, frames=high_sequence.frames[:20])
+    _, outs, s = _run(
+        high_sequence, VoConfig(relative_to="previous_frame"), with_prior=True, frames=high_sequence.frames[:20]
+    )
     assert all(o is not None for o in outs[1:])
     assert s["rel_trans"] < 0.08
 
@@ -75,7 +80,7 @@ def test_tracking_loss_on_black_frames_is_counted_and_recovered(low_sequence: Sy
     for k in (10, 11, 12):
         f = frames[k]
         frames[k] = dataclasses.replace(f, left=np.zeros_like(f.left), right=np.zeros_like(f.right))
-    vo, outs, s = _run(low_sequence, VoConfig(), frames=frames)
+    vo, outs, s = _run(low_sequence, VoConfig(relative_to="previous_frame"), frames=frames)
     assert all(outs[k] is None for k in (10, 11, 12, 13))  # 13: its previous frame was black
     assert all(outs[k] is not None for k in range(14, 22))
     assert outs[15].t_from_s == frames[14].t_s  # relative to the previous frame again
@@ -86,8 +91,10 @@ def test_tracking_loss_on_black_frames_is_counted_and_recovered(low_sequence: Sy
 def test_deterministic(low_sequence: SyntheticSequence) -> None:
     a = _run(low_sequence, VoConfig(), frames=low_sequence.frames[:8])[1]
     b = _run(low_sequence, VoConfig(), frames=low_sequence.frames[:8])[1]
-    for x, y in zip(a[1:], b[1:], strict=True):
-        assert x.p_c0c1_m.tobytes() == y.p_c0c1_m.tobytes() and x.cov.tobytes() == y.cov.tobytes()
+    assert [x is None for x in a] == [y is None for y in b] and any(x is not None for x in a)
+    for x, y in zip(a, b, strict=True):
+        if x is not None:
+            assert x.p_c0c1_m.tobytes() == y.p_c0c1_m.tobytes() and x.cov.tobytes() == y.cov.tobytes()
 
 
 def test_bad_frames_raise_clear_errors(low_sequence: SyntheticSequence) -> None:
@@ -112,8 +119,8 @@ def test_fast_rotation_is_tracked_with_the_imu_prior() -> None:
     """Sec. 3.5: random 5 deg yaw jumps every frame (~30 px image motion, no constant velocity). The
     prior-guided search tracks every frame; without a prior most frames are lost."""
     seq = make_sequence(10.0, 20, seed=6, yaw_jitter_deg=5.0)
-    _, with_prior, s = _run(seq, VoConfig(), with_prior=True)
-    _, without, _ = _run(seq, VoConfig())
+    _, with_prior, s = _run(seq, VoConfig(relative_to="previous_frame"), with_prior=True)
+    _, without, _ = _run(seq, VoConfig(relative_to="previous_frame"))
     assert all(o is not None for o in with_prior[1:])
     assert s["rel_trans"] < 0.03 and s["rot_deg"] < 0.05
     assert sum(o is None for o in without[1:]) > len(without) // 2
@@ -122,8 +129,8 @@ def test_fast_rotation_is_tracked_with_the_imu_prior() -> None:
 def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: SyntheticSequence) -> None:
     """Sec. 3.1 keyframe policy in long-range mode: halving the parallax threshold inserts more keyframes over
     the same flight, and accuracy holds."""
-    dense, outs, s = _run(high_sequence, VoConfig(long_range_keyframe_parallax=0.015))
-    sparse, _, _ = _run(high_sequence, VoConfig(long_range_keyframe_parallax=0.03))
+    dense, outs, s = _run(high_sequence, VoConfig(relative_to="previous_frame", long_range_keyframe_parallax=0.015))
+    sparse, _, _ = _run(high_sequence, VoConfig(relative_to="previous_frame", long_range_keyframe_parallax=0.03))
     assert {o.mode for o in outs[1:]} == {"long_range"}
     assert dense.map.keyframes[-1].kf_id >= 1.4 * sparse.map.keyframes[-1].kf_id
     assert s["rel_trans"] < 0.05 and 0.5 < s["nees"] < 15.0
@@ -139,3 +146,17 @@ def test_biased_prior_does_not_leak_into_the_vision_only_answer() -> None:
     assert abs(vision["leak"]) < 0.05
     assert blend["leak"] > 0.4
     assert blend["sigma_along_m"] < 1.2 * vision["sigma_along_m"]
+
+
+def test_keyframe_measurements_chain_from_keyframe_to_keyframe(high_sequence: SyntheticSequence) -> None:
+    """relative_to: keyframe: one answer per keyframe, each from the previous answer's frame (the anchor), the
+    prior taken from the anchor too; the chained answers reach the truth as the frame-to-frame ones do."""
+    vo, outs, kf = _run(high_sequence, VoConfig(relative_to="keyframe"), with_prior=True)
+    _, _, fr = _run(high_sequence, VoConfig(relative_to="previous_frame"), with_prior=True)
+    answers = [o for o in outs if o is not None]
+    assert 3 <= len(answers) < 0.5 * len(outs)  # fewer measurements than frames
+    for prev, o in itertools.pairwise(answers):
+        assert o.t_from_s == prev.t_to_s  # consecutive: no frame of the chain is lost
+    assert vo.anchor_t_s == answers[-1].t_to_s or outs[-1] is None
+    assert kf["rel_trans"] < 0.05 and fr["rel_trans"] < 0.1
+    assert 0.3 < kf["nees"] < 30.0

@@ -60,13 +60,13 @@ def _errors(frames, T_wc, config: VoConfig):
 
 def test_low_altitude_rendered(renderer) -> None:
     frames, T_wc = _sequence(renderer, 10.0, 60)
-    rel, nees, losses = _errors(frames, T_wc, VoConfig())
+    rel, nees, losses = _errors(frames, T_wc, VoConfig(relative_to="previous_frame"))
     assert rel < 0.03 and 1.5 < nees < 15.0 and losses == 0
 
 
 def test_high_altitude_rendered_long_range_beats_static(renderer) -> None:
     frames, T_wc = _sequence(renderer, 150.0, 60)
-    rel_lr, nees, losses = _errors(frames, T_wc, VoConfig())
-    rel_st, _, _ = _errors(frames, T_wc, VoConfig(long_range=False))
+    rel_lr, nees, losses = _errors(frames, T_wc, VoConfig(relative_to="previous_frame"))
+    rel_st, _, _ = _errors(frames, T_wc, VoConfig(long_range=False, relative_to="previous_frame"))
     assert rel_lr < 0.12 and 1.5 < nees < 15.0 and losses == 0
     assert rel_lr < 0.7 * rel_st

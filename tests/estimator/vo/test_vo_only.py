@@ -3,20 +3,25 @@
 import numpy as np
 import pytest
 
-from estimator.vo import LongRangeStereoVO, gyro_prior, run_vo_only
+from estimator.vo import LongRangeStereoVO, VoConfig, gyro_prior, run_vo_only
 from estimator.vo.synthetic import SyntheticSequence, default_calibration
 from measurements import ImuSample, so3
 
 
 def test_chained_trajectory_drift_low_altitude(low_sequence: SyntheticSequence) -> None:
     seq = low_sequence
-    traj = run_vo_only(seq.frames, LongRangeStereoVO(), seq.T_wc[0])
+    traj = run_vo_only(seq.frames, LongRangeStereoVO(VoConfig(relative_to="previous_frame")), seq.T_wc[0])
     assert traj.valid.all() and traj.T_wc.shape == (len(seq.frames), 4, 4)
     np.testing.assert_array_equal(traj.T_wc[0], seq.T_wc[0])
     dist = np.sum(np.linalg.norm(np.diff(seq.T_wc[:, :3, 3], axis=0), axis=1))
     assert np.linalg.norm(traj.T_wc[-1, :3, 3] - seq.T_wc[-1, :3, 3]) < 0.01 * dist
     T_bc = default_calibration().T_bc
     np.testing.assert_allclose(traj.body_poses(T_bc)[0] @ T_bc, seq.T_wc[0], atol=1e-12)
+
+
+def test_a_keyframe_odometry_is_refused_with_a_clear_error(low_sequence: SyntheticSequence) -> None:
+    with pytest.raises(ValueError, match="relative_to: previous_frame"):
+        run_vo_only(low_sequence.frames[:12], LongRangeStereoVO(VoConfig(relative_to="keyframe")), low_sequence.T_wc[0])
 
 
 def test_gyro_prior_integrates_constant_rate_into_camera_frame() -> None:

@@ -1,0 +1,45 @@
+"""The optional VO-scale state (beyond the paper, off by default): with GPS it learns a VO whose translations are
+too long, and carries the correction through an outage; off, it is inert."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from estimator.bench import matching_config
+from estimator.config import EkfConfig
+from estimator.ekf import Ekf
+from estimator.state import IDX
+from estimator.synthetic import SyntheticConfig, generate, position_error_n
+from measurements import ImuSample
+from measurements.config import load, merge, to_dict
+
+SCALE_ERROR = 0.03  # the VO's translations are 3 % too long
+OUTAGE_S = (50.0, 80.0)
+
+
+def _run(scale_state: bool) -> tuple[Ekf, np.ndarray, np.ndarray]:
+    """(filter at the end, horizontal error over the outage (N, 2), sigma of s_vo after each IMU sample)."""
+    sc = SyntheticConfig(duration_s=80.0, seed=2, vo_scale_error=SCALE_ERROR, gps_outage_s=OUTAGE_S)
+    flight = generate(sc)
+    vo = {"scale_state": scale_state, "scale_sigma": 0.05, "scale_random_walk_per_sqrt_s": 1e-4}
+    ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": vo})))
+    t, p, sig = [], [], []
+    for rec in flight.records:
+        ekf.process(rec)
+        if isinstance(rec, ImuSample) and ekf.initialized:
+            t.append(ekf.state.t_s)
+            p.append(ekf.state.p_n)
+            sig.append(np.sqrt(ekf.covariance[IDX.s_vo, IDX.s_vo][0, 0]))
+    ekf.flush()
+    t_s = np.array(t)
+    err = position_error_n(flight, t_s, np.array(p), ekf.nav_origin)
+    return ekf, err[t_s >= OUTAGE_S[0], :2], np.array(sig)
+
+
+def test_vo_scale_state_learns_the_scale_and_carries_it_through_an_outage() -> None:
+    off, err_off, sig_off = _run(False)
+    on, err_on, sig_on = _run(True)
+    assert np.all(sig_off == 0.0) and off.state.s_vo == 0.0  # inert when off: the paper's filter
+    assert abs(on.state.s_vo - SCALE_ERROR) < 3.0 * sig_on[-1] and sig_on[-1] < 0.01  # learnt while GPS was there
+    h_off, h_on = (float(np.sqrt(np.mean(np.sum(e**2, axis=1)))) for e in (err_off, err_on))
+    assert h_on < 0.5 * h_off  # the outage drift that the wrong scale caused is mostly gone
