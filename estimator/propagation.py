@@ -28,7 +28,7 @@ from estimator.state import IDX, NavState
 
 class _NoiseIndex:
     """Named slices of the process-noise vector W (the columns of L): Eq. 23's (n_g, n_a, r_g, r_a), then the
-    optional barometer-bias random walk and the GPS-error driving noise (north, east)."""
+    optional barometer-bias random walk, the GPS-error driving noise (north, east) and the VO-scale random walk."""
 
     __slots__ = ()
     n_g = slice(0, 3)  # gyro white noise
@@ -37,7 +37,8 @@ class _NoiseIndex:
     r_a = slice(9, 12)  # accelerometer bias random walk
     baro = slice(12, 13)  # barometer bias random walk (beyond the paper)
     gps = slice(13, 15)  # GPS-error driving noise, north/east (beyond the paper)
-    dim = 15
+    vo_scale = slice(15, 16)  # VO translation-scale random walk (beyond the paper)
+    dim = 16
 
 
 W_IDX = _NoiseIndex()
@@ -48,6 +49,7 @@ _DIAGONAL = (
     (IDX.bg, W_IDX.r_g),
     (IDX.ba, W_IDX.r_a),
     (IDX.b_baro, W_IDX.baro),
+    (IDX.s_vo, W_IDX.vo_scale),
 )
 
 
@@ -93,6 +95,7 @@ def _step(
         x.gps,
         x.b_baro_m,
         x.b_gps_m if gps_decay == 1.0 else x.b_gps_m * gps_decay,
+        x.s_vo,
     )
     return x_new, E, R, v, tuple(w)
 
@@ -132,8 +135,11 @@ class ErrorJacobians:
         sigma_baro_rw: float = 0.0,
         sigma_gps_m: float = 0.0,
         tau_gps_s: float = math.inf,
+        sigma_vo_scale_rw: float = 0.0,
     ) -> None:
-        n_w = W_IDX.dim  # W of Eq. 23, plus the optional baro-bias random walk and GPS-error driving noise
+        n_w = (
+            W_IDX.dim
+        )  # W of Eq. 23, plus the optional baro-bias and VO-scale random walks and GPS-error driving noise
         self.JL = np.zeros((IDX.dim, IDX.dim + n_w))
         self.J = self.JL[:, : IDX.dim]
         self.L = self.JL[:, IDX.dim :]
@@ -150,7 +156,8 @@ class ErrorJacobians:
         self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
         self._L_rows = np.concatenate([np.arange(slot.start, slot.stop) for slot, _ in _DIAGONAL])
         self._L_cols = np.concatenate([np.arange(w.start, w.stop) for _, w in _DIAGONAL])
-        self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), sigma_baro_rw)
+        rw_sig = [sigma_baro_rw, sigma_vo_scale_rw]
+        self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), rw_sig)
 
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
             return (rows.start + r) * (IDX.dim + n_w) + col0 + cols.start + c

@@ -37,11 +37,11 @@ def test_the_vo_chain_pose_is_named() -> None:
 
 
 def test_the_noise_index_tiles_the_columns_of_L() -> None:
-    names = ("n_g", "n_a", "r_g", "r_a", "baro", "gps")
+    names = ("n_g", "n_a", "r_g", "r_a", "baro", "gps", "vo_scale")
     cols = np.concatenate([np.arange(getattr(W_IDX, n).start, getattr(W_IDX, n).stop) for n in names])
     np.testing.assert_array_equal(cols, np.arange(W_IDX.dim))
-    sg, sa, sbg, sba, sbaro, sgps, tau, dt = 1e-3, 1e-2, 1e-4, 1e-3, 0.05, 0.7, 30.0, 0.01
-    jac = ErrorJacobians(sg, sa, sbg, sba, sbaro, sgps, tau)
+    sg, sa, sbg, sba, sbaro, sgps, tau, svo, dt = 1e-3, 1e-2, 1e-4, 1e-3, 0.05, 0.7, 30.0, 2e-3, 0.01
+    jac = ErrorJacobians(sg, sa, sbg, sba, sbaro, sgps, tau, svo)
     jac.fill(np.eye(3), np.zeros(3), np.zeros(3), np.eye(3), dt, np.array([0.0, 0.0, 9.81]))
     assert jac.L.shape == (IDX.dim, W_IDX.dim)
     r = math.sqrt(dt)
@@ -52,6 +52,7 @@ def test_the_noise_index_tiles_the_columns_of_L() -> None:
         (IDX.ba, W_IDX.r_a, sba * r),
         (IDX.b_baro, W_IDX.baro, sbaro * r),
         (IDX.b_gps, W_IDX.gps, sgps * math.sqrt(1.0 - math.exp(-2.0 * dt / tau))),
+        (IDX.s_vo, W_IDX.vo_scale, svo * r),
     ):
         block = jac.L[slot, noise]
         np.testing.assert_allclose(block, value * np.eye(block.shape[0]), rtol=1e-12)
