@@ -101,10 +101,20 @@ def parse_sweep(text: str) -> tuple[str, list[Any]]:
     if key.split(".")[0] in _NOT_SWEPT:
         raise ConfigError(f"--sweep: {key!r} cannot be swept (use --seeds for seeds)")
     try:
-        parsed = [yaml.safe_load(v) for v in values.split(",")]
+        parsed = [_number_or(yaml.safe_load(v)) for v in values.split(",")]
     except yaml.YAMLError as e:
         raise ConfigError(f"--sweep {key}: a value is not YAML: {e}") from None
     return key, parsed
+
+
+def _number_or(value: Any) -> Any:
+    """YAML 1.1 reads ``3e-5`` (no dot) as a string; on a command line it means the number."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
 
 
 def set_dotted(data: dict[str, Any], key: str, value: Any) -> dict[str, Any]:

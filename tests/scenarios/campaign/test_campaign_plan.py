@@ -25,6 +25,7 @@ def test_bad_seeds_are_usage_errors(text: str) -> None:
 def test_sweep_values_are_yaml_and_the_grid_is_their_product() -> None:
     assert parse_sweep("vo.reprojection_weight=0.9,0.99") == ("vo.reprojection_weight", [0.9, 0.99])
     assert parse_sweep("estimator.baro.bias_state=true,false")[1] == [True, False]
+    assert parse_sweep("estimator.vo.scale_random_walk_per_sqrt_s=3e-5,1e-4")[1] == [3e-5, 1e-4]  # YAML 1.1: strings
     grid = settings_grid([parse_sweep("a.b=1,2"), parse_sweep("c=x,y,z")])
     assert len(grid) == 6 and grid[0].id == "a.b=1,c=_x_" and grid[-1].overrides == (("a.b", 2), ("c", "z"))
     assert settings_grid([])[0].id == "base"
