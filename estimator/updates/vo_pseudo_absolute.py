@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from estimator.rotation import log_vec, right_jacobian_inv
-from estimator.state import IDX, NavState
+from estimator.state import IDX, NavPose, NavState
 from estimator.state_helper import MeasurementModel, StateHelper
 from measurements import UpdateRecord
 
@@ -50,4 +50,4 @@ def update_vo_pseudo_absolute(
     """Chain the relative pose into T_vo, then update the current pose with it; T_vo kept in the state."""
     (p_vo, R_vo), cov_n = chain_pose(x, R_b0b1, p_b0b1, cov_b)
     x_new, P_new, rec = helper.update(x, P, vo_pseudo_absolute_model(x, p_vo, R_vo, cov_n, t_s, gate))
-    return x_new._replace(T_vo=(p_vo, R_vo)), P_new, rec
+    return x_new._replace(T_vo=NavPose(p_vo, R_vo)), P_new, rec
