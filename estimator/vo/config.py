@@ -34,11 +34,7 @@ class VoConfig:
     search_radius_px: float = field(default=25.0, metadata=_r(1.0, None))  # guided search around the prediction
     stereo_patch_radius_px: int = field(default=3, metadata=_r(1, 10))
     max_disparity_px: float = field(default=64.0, metadata=_r(1.0, 300.0))
-    # Sub-pixel disparity (stereo_matching.py): "linear" interpolation pulls disparities toward whole pixels
-    # (~0.01-0.03 px, i.e. ~0.7 % scale at 130 m on synthetic frames); "bspline" is unbiased there (< 0.005 px) but
-    # moved the ci_outage ekf y median of seeds 1, 3, 4 from 0.73 to 1.04 m (x 0.56 -> 0.28 m) with the Eq. 8
-    # blend, past its gate: left for a campaign to decide (`python -m scenarios.campaign ci_outage --seeds 1,3,4
-    # --sweep vo.subpixel=linear,bspline`).
+    # Sub-pixel disparity (stereo_matching.py): "linear" pulls toward whole pixels, "bspline" does not (docs/tuning.md)
     subpixel: str = field(default="linear", metadata={"choices": ("linear", "bspline")})
     stereo_search_margin_px: float = field(default=3.0, metadata=_r(0.5, 50.0))  # around a tracked point's disparity
     min_zncc: float = field(default=0.85, metadata=_r(-1.0, 1.0))
@@ -67,9 +63,7 @@ class VoConfig:
     window_keyframes: int = field(default=6, metadata=_r(2, 50))
     max_landmarks: int = field(default=1500, metadata=_r(50, None))
     # inverse-depth filter (Sec. 3.3) and multi-view triangulation (Sec. 3.2)
-    # Filter (Eq. 4-6), paper: sigma_d^2 = 1. 0.5 px with long_range_keyframe_parallax 0.015 removes the VO's
-    # +1.2 % translation-scale bias at 110 m on rendered frames (5 cm prior), but in the EKF loop (w = 0.9) it
-    # made a 130 s outage at 120-140 m worse (x RMSE 9.7 -> 14.6 m, seed 7): the paper's values are kept.
+    # Filter (Eq. 4-6), paper: sigma_d^2 = 1 (kept: smaller values lost in the EKF loop, docs/tuning.md)
     sigma_d_px: float = field(default=1.0, metadata=_r(1e-3, None))
     stereo_sigma_d_px: float = field(default=0.25, metadata=_r(1e-3, None))  # Eq. 1 for static-stereo points
     sigma_u1_px: float = field(default=2.0, metadata=_r(1e-3, None))  # paper: sigma_u1^2 = 4

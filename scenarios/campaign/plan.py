@@ -57,8 +57,11 @@ class Job:
 
     @property
     def key(self) -> str:
-        """What makes the run: a finished run folder with another key is run again."""
-        blob = json.dumps([self.data, self.seed, self.variants], sort_keys=True, default=str)
+        """What makes the run: a finished run folder with another key is run again. Gates are not part of it (they
+        judge a run, they do not make it: a campaign resumed with new gates re-judges its medians without running
+        again); nor are the presets and the code, so after a change of either, start a new campaign folder."""
+        data = {k: v for k, v in self.data.items() if k != "gates"}
+        blob = json.dumps([data, self.seed, self.variants], sort_keys=True, default=str)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
     def scenario(self) -> Scenario:

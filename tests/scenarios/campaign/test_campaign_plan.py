@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from measurements.config import ConfigError
@@ -48,6 +50,10 @@ def test_set_dotted_into_mappings_and_lists_without_touching_the_original() -> N
 def test_plan_validates_every_setting_and_shares_clean_renders(tmp_path) -> None:
     plan = make_plan("ci_outage", (1, 2), [parse_sweep("vo.reprojection_weight=0.5,0.9")], None, tmp_path, tmp_path)
     assert [j.seed for j in plan.jobs] == [1, 2, 1, 2] and len({j.key for j in plan.jobs}) == 4
+    job = plan.jobs[0]
+    regated = dataclasses.replace(job, data={**job.data, "gates": []})
+    assert regated.key == job.key  # new gates re-judge a finished run, they do not run it again
+    assert dataclasses.replace(job, data={**job.data, "seed": 99}).key != job.key
     assert all(j.data["images"] == "cache" for j in plan.jobs)  # seeds differ in noise only: render once
     assert [j.scenario().vo.reprojection_weight for j in plan.jobs] == [0.5, 0.5, 0.9, 0.9]
     assert plan.jobs[0].run_dir == (tmp_path / "runs" / "vo.reprojection_weight=0.5" / "seed_1").absolute()
