@@ -7,12 +7,19 @@ timeline:
   - {type: gps_outage, t0_s: 30.0, t1_s: 70.0}
 variants: [ekf, ekf_no_vo]
 gates:
-  # Gates on the median over seeds 1, 3, 4 (tests/scenarios/test_ci_scenarios.py), at about 1.3x the medians
-  # that `python -m scenarios.campaign ci_low_altitude --seeds 1,3,4` measured at commit a236c1c (ratio gates at the
-  # median / 1.3): ekf over the outage x 0.36, y 0.33, z 0.60 m; ekf_no_vo / ekf x 18.8, y 5.6.
+  # Gates on the median over seeds 1, 3, 4 (tests/scenarios/test_ci_scenarios.py), at about 1.3x the medians that
+  # `python -m scenarios.campaign ci_low_altitude --seeds 1,3,4` measures at commit 3a37181 (ratio gates at the
+  # median / 1.3), never looser than before: ekf over the outage x 0.29, y 0.32, z 0.11 m; ekf_no_vo / ekf x 17.7,
+  # y 8.3. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean position
+  # NEES inside the 95 % band of chi-square(3), [0.216, 9.35].
   # Tighten them as the system improves; never loosen them to make a change pass.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.47}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.44}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.79}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.37}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.41}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.15}
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 14.4, comparison: min}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 6.4, comparison: min}
+  - {variant: ekf, window: full, metric: rmse_m.x, ratio_to: ekf_no_vo, threshold: 1.1}
+  - {variant: ekf, window: full, metric: rmse_m.y, ratio_to: ekf_no_vo, threshold: 1.1}
+  - {variant: ekf, window: full, metric: rmse_m.z, ratio_to: ekf_no_vo, threshold: 1.1}
+  - {variant: ekf, window: full, metric: nees_pos_mean, threshold: 9.35}
+  - {variant: ekf, window: full, metric: nees_pos_mean, threshold: 0.216, comparison: min}

@@ -16,7 +16,7 @@ estimator:
   # VO-scale state on (beyond the paper): the VO's scale error is common to the frames of its map
   vo: {scale_state: true, scale_sigma: 0.02, scale_random_walk_per_sqrt_s: 3.0e-4}
 vo:
-  # the paper's Eq. 8 blend stays on until the VO's correlated errors are fused as such (issue 11)
+  # the paper's Eq. 8 blend: vision-only answers were less accurate in the 5-seed campaigns (docs/tuning.md)
   prior_in_estimate: true
   # w = 0.9: a heavy IMU prior fed the EKF's own drift back to it as vision
   reprojection_weight: 0.9

@@ -17,9 +17,9 @@ from scenarios.run import EXIT_OK, main
 from sim_world.spec import known_scenarios
 
 CI_SCENARIOS = [n for n in known_scenarios() if n.startswith("ci_")]
-# Seed 2 is left out: at commit a236c1c ci_outage seed 2 stops with LinAlgError (Cholesky of a residual
-# covariance that is not positive definite, estimator/vo/camera.py residual_whitening, issue 11's VO); put it
-# back when the VO no longer fails there.
+# The seeds the gates' medians were measured over (the scenario files say at which commit). Seed 2, once left out
+# for a VO crash (LinAlgError in estimator/vo/camera.py residual_whitening), runs since the whitening fix: it is
+# in every 5-seed tuning campaign of docs/tuning.md.
 CI_SEEDS = "1,3,4"
 
 
