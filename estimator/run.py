@@ -2,7 +2,7 @@
 
 A thin CLI over :func:`estimator.dataset_run.run_on_dataset`. DATASET is any folder in the EuRoC layout: a
 real EuRoC MAV sequence as published (IMU + stereo: the nav frame starts at the first pose) or one of our
-exports (``python -m sim_world.export``: IMU, GPS, barometer, and stereo images with ``--images``). FILE holds
+exports (``python -m scenarios.export``: IMU, GPS, barometer, and stereo images with ``--images``). FILE holds
 an ``estimator:`` and a ``vo:`` block, as ``scenarios/presets/tuning.yaml`` does (pass that file for the
 harness's tuning). Writes ``DIR/<variant>.tum``, ``<variant>.cov.csv`` and ``<variant>.json``. Exit codes: 0
 done, 2 bad usage, a bad dataset or a bad config.

@@ -52,7 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def list_scenarios() -> str:
-    from sim_world.spec import find_scenario, known_scenarios, read_scenario_file
+    from scenarios.registry import find_scenario, known_scenarios, read_scenario_file
 
     lines = []
     for name in known_scenarios():
@@ -70,8 +70,8 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     from measurements.variants import NAMES
+    from scenarios.registry import known_scenarios
     from scenarios.spec import load_scenario
-    from sim_world.spec import known_scenarios
 
     args = build_parser().parse_args(argv)
     if args.list:

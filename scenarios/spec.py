@@ -1,5 +1,5 @@
-"""A whole scenario: the simulated world (``sim_world.spec``) plus what the runner does with it:
-estimator and VO settings, the variants to run, and the accuracy gates."""
+"""A whole scenario: the simulated world (``sim_world.spec``) plus what the runner does with it
+(``scenarios.registry.RUNNER_KEYS``): estimator and VO settings, the variants to run, and the accuracy gates."""
 
 from __future__ import annotations
 
@@ -16,8 +16,9 @@ from evaluation.metrics import make_windows
 from measurements.config import ConfigError, load, merge
 from measurements.variants import NAMES
 from scenarios.external import ExternalVariant, load_external
+from scenarios.registry import find_scenario, read_scenario_file, world_sections
 from sim_world.sensors.events import GpsOutage, of_type
-from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
+from sim_world.spec import SimSpec, load_sim_spec
 
 TUNING_FILE = Path(__file__).parent / "presets" / "tuning.yaml"
 
@@ -48,7 +49,7 @@ def load_scenario(name_or_file: str, *, seed: int | None = None) -> Scenario:
 
 
 def scenario_from_dict(data: dict[str, Any], *, seed: int | None = None, source: str = "") -> Scenario:
-    sim = load_sim_spec(data, seed=seed)
+    sim = load_sim_spec(world_sections(data), seed=seed)
     tuning = harness_tuning()
     est_data = merge(tuning.get("estimator") or {}, data.get("estimator") or {})
     est = load_ekf_config(est_data, "estimator")

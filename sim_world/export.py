@@ -1,21 +1,14 @@
-"""``python -m sim_world.export NAME_OR_FILE --out DIR [--images] [--seed N]``: a scenario's dataset folder.
+"""A simulation's dataset folder: the EuRoC layout of DESIGN.md §3 (``measurements.euroc.dataset``).
 
-The EuRoC-layout folder of DESIGN.md §3 (``measurements.euroc.dataset``); ``--frames N`` keeps the first N stereo frames
-only, ``--format rosbag1|rosbag2`` writes the same streams as a ROS bag instead (``measurements.euroc.rosbag``).
-Datasets are cached by a hash of everything that made them (resolved scenario, seed, simulator source):
+:func:`write_dataset` writes every stream of a simulation (and, with images, its first N stereo frames);
+datasets are cached by a hash of everything that made them (resolved spec, seed, simulator source):
 :func:`ensure_dataset` returns the cached folder when its stamp matches and its files match their manifest
-(``sim_world.manifest``), else simulates and writes it (into a temporary folder, renamed). Exit codes as
-``scenarios.run`` (no 1).
+(``sim_world.manifest``), else simulates and writes it (into a temporary folder, renamed). The command that
+exports a scenario by name is ``python -m scenarios.export``.
 """
 
 from __future__ import annotations
 
-if __name__ == "__main__":  # a Ctrl-C while the simulator's modules load: the one line and 130, no traceback
-    from measurements.cli import exit_quietly_on_interrupt
-
-    exit_quietly_on_interrupt("python -m sim_world.export")
-
-import argparse
 import os
 import shutil
 import sys
@@ -28,8 +21,8 @@ import numpy as np
 import yaml
 
 from measurements import GroundTruthTrack, StereoFrame
-from measurements.cli import EXIT_OK, EXIT_USAGE, exit_with, guarded
-from measurements.config import ConfigError, to_dict
+from measurements.cli import EXIT_USAGE
+from measurements.config import to_dict
 from measurements.euroc import dataset
 from measurements.io import atomic_write_text
 from measurements.paths import folder_mode, inside
@@ -37,7 +30,7 @@ from sim_world.manifest import manifest_problem, write_manifest
 from sim_world.render.calibration import calibration_yaml
 from sim_world.render.poses import poses_at
 from sim_world.simulate import Simulation, simulate
-from sim_world.spec import SimSpec, find_scenario, load_sim_spec, read_scenario_file
+from sim_world.spec import SimSpec
 
 STAMP = ".mavfusion_hash"
 DEFAULT_CACHE = Path(".cache") / "datasets"
@@ -137,77 +130,6 @@ def ensure_dataset(
     return root, sim
 
 
-PROG = "python -m sim_world.export"
-
-
-def main(argv: list[str] | None = None) -> int:
-    return guarded(lambda: _main(argv), PROG)
-
-
-def _main(argv: list[str] | None) -> int:
-    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
-    p.add_argument("scenario", help="scenario name (scenarios/<name>.yaml) or path to a scenario file")
-    p.add_argument("--out", type=Path, required=True, help="dataset folder to write")
-    p.add_argument("--images", action="store_true", help="also render and write cam0/cam1 PNG images")
-    p.add_argument("--seed", type=int, help="override the scenario's seed")
-    p.add_argument(
-        "--format",
-        default="euroc",
-        choices=("euroc", "rosbag1", "rosbag2"),
-        help="EuRoC folder (default), or a ROS 1 bag DIR/<name>.bag, or a ROS 2 bag folder DIR/<name>",
-    )
-    p.add_argument("--frames", type=int, help="with --images: only the first N stereo frames")
-    p.add_argument("--no-progress", action="store_true")
-    args = p.parse_args(argv)
-    try:
-        spec = load_sim_spec(read_scenario_file(find_scenario(args.scenario)), seed=args.seed)
-        if args.out.exists() and not args.out.is_dir():
-            raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
-    except ConfigError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return EXIT_USAGE
-    if args.frames is not None and args.frames < 1:
-        print("error: --frames: expected a positive number", file=sys.stderr)
-        return EXIT_USAGE
-    sim = simulate(spec, progress=not args.no_progress)
-    created = not args.out.exists()
-    args.out.mkdir(parents=True, exist_ok=True)
-    try:
-        if args.format == "euroc":
-            write_dataset(sim, args.out, images=args.images, progress=not args.no_progress, max_frames=args.frames)
-        elif _write_bag(sim, args.out, args.format, args.images, args.frames, not args.no_progress) is None:
-            return EXIT_USAGE
-    except BaseException:  # Ctrl-C or an error: no half dataset folder (one that was there is left alone)
-        if created:
-            shutil.rmtree(args.out, ignore_errors=True)
-        raise
-    n = sim.sensors
-    print(
-        f"wrote {args.out}: {len(n.imu.t_s)} IMU, {len(n.gps)} GPS, {len(n.baro)} baro, {len(sim.camera_times_s)}"
-        f" camera times{' with images' if args.images else ''};"
-        f" tracking RMSE {sim.flight.tracking.position_rmse_m:.3f} m;"
-        f" flight {sim.timing_s['flight_s']:.1f} s, sensors {sim.timing_s['sensors_s']:.1f} s"
-    )
-    return EXIT_OK
-
-
-def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int | None, progress: bool) -> Path | None:
-    """The EuRoC folder in a temporary folder beside ``out``, then as a bag (``measurements.euroc.rosbag``)."""
-    from measurements.euroc.rosbag import bag_path, write_bag
-
-    path = bag_path(out, sim.spec.name, fmt)  # type: ignore[arg-type]
-    if path.exists():
-        print(f"error: {path}: exists (a bag is never overwritten)", file=sys.stderr)
-        return None
-    tmp = Path(tempfile.mkdtemp(prefix=".euroc.", dir=out))
-    try:
-        write_dataset(sim, tmp, images=images, progress=progress, max_frames=frames)
-        counts = write_bag(tmp, path, fmt)  # type: ignore[arg-type]
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    print(f"wrote {path}: " + ", ".join(f"{t} {n}" for t, n in counts.items()))
-    return path
-
-
-if __name__ == "__main__":
-    exit_with(main())
+if __name__ == "__main__":  # the command moved up a layer, to where the scenario names are (issue 12)
+    print("python -m sim_world.export: moved; use python -m scenarios.export NAME_OR_FILE --out DIR", file=sys.stderr)
+    sys.exit(EXIT_USAGE)

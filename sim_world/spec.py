@@ -1,7 +1,7 @@
-"""The simulated world's part of a scenario file: world, mission, sensors, timeline, seed.
+"""The simulated world's part of a scenario: world, mission, sensors, timeline, seed (``SIM_KEYS``).
 
 ``load_sim_spec`` validates these sections (unknown keys are rejected with their path and the allowed
-keys); the scenario runner's own sections (``RUNNER_KEYS``) are validated by ``scenarios.spec``.
+keys). Scenario files, their other sections and the scenario names are ``scenarios/``'s (``scenarios.registry``).
 The resolved spec has a canonical plain-dict form (``resolved``) that is hashed for the dataset cache and
 written as the dataset's ``scenario.yaml``.
 """
@@ -14,8 +14,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
-
 from measurements.config import ConfigError, load, to_dict
 from measurements.paths import check_folder_under, check_name
 from sim_world.mission import MissionConfig, load_mission
@@ -25,8 +23,7 @@ from sim_world.sensors.suite import SensorSuiteConfig, load_suite_config
 from sim_world.terrain import TerrainConfig
 from sim_world.trajectory import planned_duration_s
 
-SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
-RUNNER_KEYS = frozenset({"estimator", "vo", "variants", "gates"})
+SIM_KEYS = ("name", "description", "seed", "world", "mission", "sensors", "timeline", "physics_rate_hz", "images")
 
 
 @dataclass(frozen=True)
@@ -90,17 +87,13 @@ def type_name(event: Any) -> str:
     return str(event.type)
 
 
-_SIM_KEYS = ("name", "description", "seed", "world", "mission", "sensors", "timeline", "physics_rate_hz", "images")
-
-
 def load_sim_spec(data: dict[str, Any], *, seed: int | None = None) -> SimSpec:
-    """Validate and resolve the world sections of a scenario dict (runner sections are left alone)."""
+    """Validate and resolve the world sections of a scenario (``SIM_KEYS``; any other key is an error)."""
     if not isinstance(data, dict):
-        raise ConfigError("<root>: a scenario file must be a mapping")
-    allowed = set(_SIM_KEYS) | RUNNER_KEYS
+        raise ConfigError("<root>: the world sections must be a mapping")
     for key in data:
-        if key not in allowed:
-            raise ConfigError(f"{key}: unknown key; allowed keys: {', '.join(sorted(allowed))}")
+        if key not in SIM_KEYS:
+            raise ConfigError(f"{key}: unknown key; allowed keys: {', '.join(sorted(SIM_KEYS))}")
     for key in ("name", "mission"):
         if key not in data:
             raise ConfigError(f"{key}: required key is missing")
@@ -141,50 +134,3 @@ def _load_suite(data: dict[str, Any]) -> SensorSuiteConfig:
         if "unknown key; allowed keys:" in str(e) and str(e).split(":")[0].count(".") == 1:
             raise ConfigError(f"{e}, camera") from None
         raise
-
-
-def find_scenario(name_or_file: str) -> Path:
-    """A scenario file: a path (it has a ``/`` or a ``.yaml``/``.yml`` suffix) is taken as given; anything else
-    is a name, looked up among ``known_scenarios()`` (never resolved as a path under ``scenarios/``)."""
-    p = Path(name_or_file)
-    if "/" in name_or_file or p.suffix in (".yaml", ".yml"):
-        try:
-            if p.is_file():
-                return p
-        except OSError as e:  # e.g. a name too long for the file system
-            raise ConfigError(f"{_shorten(name_or_file)}: cannot read: {e.strerror}") from None
-        raise ConfigError(f"{_shorten(name_or_file)}: no such scenario file")
-    if name_or_file in known_scenarios():
-        return SCENARIO_DIR / f"{name_or_file}.yaml"
-    hint = f" (for the file, give ./{name_or_file})" if _is_file(p) else ""
-    known = ", ".join(known_scenarios())
-    raise ConfigError(f"unknown scenario {_shorten(name_or_file)!r}{hint}; known scenarios: {known}")
-
-
-def known_scenarios() -> list[str]:
-    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
-
-
-def read_scenario_file(path: Path) -> dict[str, Any]:
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except UnicodeDecodeError as e:
-        raise ConfigError(f"{path}: not a text (UTF-8) file: byte {e.start} is {e.object[e.start]:#04x}") from None
-    except OSError as e:
-        raise ConfigError(f"{path}: cannot read: {e.strerror}") from None
-    except yaml.YAMLError as e:
-        raise ConfigError(f"{path}: not valid YAML: {' '.join(str(e).split())}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: a scenario file must be a mapping")
-    return data
-
-
-def _is_file(p: Path) -> bool:
-    try:
-        return p.is_file()
-    except OSError:
-        return False
-
-
-def _shorten(text: str, limit: int = 80) -> str:
-    return text if len(text) <= limit else f"{text[: limit - 3]}..."

@@ -86,3 +86,21 @@ def test_rerun_only_in_visualization() -> None:
             rel = path.relative_to(ROOT).as_posix()
             if rel not in RERUN_ALLOWED:
                 assert "rerun" not in _imports(path), f"{rel} imports rerun"
+
+
+def _scenario_folder_literals(source: str) -> list[str]:
+    """String constants that name the scenario folder as a path (``"scenarios"``, ``"../scenarios"``, ...)."""
+    return [
+        node.value
+        for node in ast.walk(ast.parse(source))
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value.strip("./") == "scenarios"
+    ]
+
+
+def test_sim_world_does_not_know_where_the_scenarios_are() -> None:
+    """Scenario names, files and their top-level keys are scenarios/'s (scenarios.registry, issue 12); sim_world
+    neither imports it (above) nor points at its folder by path."""
+    assert _scenario_folder_literals('SCENARIO_DIR = Path(__file__).parents[1] / "scenarios"') == ["scenarios"]
+    assert _scenario_folder_literals('p = "../scenarios/"') == ["../scenarios/"]
+    bad = [f"{p.relative_to(ROOT)}: {_scenario_folder_literals(p.read_text())}" for p in _modules("sim_world")]
+    assert not [b for b in bad if not b.endswith("[]")], bad

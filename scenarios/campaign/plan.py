@@ -22,8 +22,8 @@ import yaml
 
 from measurements.config import ConfigError
 from measurements.variants import NAMES
+from scenarios.registry import find_scenario, read_scenario_file
 from scenarios.spec import Scenario, scenario_from_dict
-from sim_world.spec import find_scenario, read_scenario_file
 
 BASE_SETTING = "base"
 _NOT_SWEPT = ("name", "seed")  # the name keeps runs of one scenario together; seeds come from --seeds

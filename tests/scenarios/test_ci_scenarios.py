@@ -13,8 +13,8 @@ import pytest
 from rerun.chunk import RrdReader
 
 from scenarios.campaign.__main__ import main as campaign_main
+from scenarios.registry import known_scenarios
 from scenarios.run import EXIT_OK, main
-from sim_world.spec import known_scenarios
 
 CI_SCENARIOS = [n for n in known_scenarios() if n.startswith("ci_")]
 # Seed 2 is left out: at commit a236c1c ci_outage seed 2 stops with LinAlgError (Cholesky of a residual

@@ -8,9 +8,9 @@ import json
 import pytest
 
 from estimator.run import main as estimator_run
+from scenarios.export import main as export
 from scenarios.run import main as scenario_run
 from scenarios.spec import TUNING_FILE
-from sim_world.export import main as export
 
 SCENARIO = """name: ci_outage
 seed: 3

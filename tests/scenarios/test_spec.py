@@ -6,8 +6,8 @@ import pytest
 import yaml
 
 from measurements.config import ConfigError
+from scenarios.registry import SCENARIO_DIR, find_scenario, known_scenarios
 from scenarios.spec import load_scenario, scenario_from_dict
-from sim_world.spec import SCENARIO_DIR, find_scenario, known_scenarios
 
 REQUIRED = {
     "gps_outage_500s", "gps_outage_300s", "high_altitude", "low_altitude", "vo_pseudo_absolute",

@@ -14,7 +14,7 @@ from measurements import so3
 from measurements.euroc.calibration import read_stereo
 from measurements.euroc.dataset import read_dataset
 from measurements.euroc.rosbag import TOPICS, typestore, write_bag
-from sim_world.export import main
+from scenarios.export import main
 
 FRAMES = 3  # images for a few frames only (the other streams whole)
 

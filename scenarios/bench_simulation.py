@@ -1,5 +1,7 @@
-"""``python -m sim_world.bench [SCENARIO] [--repeats 3]``: time to simulate a scenario's flight with every
-non-camera sensor (physics, controller, IMU, GPS, barometer, ideal VO, ground truth); median of repeats."""
+"""``python -m scenarios.bench_simulation [SCENARIO] [--repeats 3]``: time to simulate a scenario's flight with
+every non-camera sensor (physics, controller, IMU, GPS, barometer, ideal VO, ground truth); median of repeats.
+
+The simulator's benchmark; it lives here because it takes a scenario name (``scenarios.registry``)."""
 
 from __future__ import annotations
 
@@ -9,17 +11,17 @@ import sys
 import time
 
 from measurements.config import ConfigError
+from scenarios.registry import load_world
 from sim_world.simulate import simulate
-from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m sim_world.bench", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m scenarios.bench_simulation", description=__doc__.split("\n")[0])
     p.add_argument("scenario", nargs="?", default="gps_outage_500s")
     p.add_argument("--repeats", type=int, default=3)
     args = p.parse_args(argv)
     try:
-        spec = load_sim_spec(read_scenario_file(find_scenario(args.scenario)))
+        spec = load_world(args.scenario)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -1,4 +1,5 @@
-"""Datasets from scenarios: same seed same bytes, another seed other noise but the same flight; the cache."""
+"""Datasets from scenarios (``python -m scenarios.export``, ``sim_world.export``): same seed same bytes, another
+seed other noise but the same flight; the cache."""
 
 from __future__ import annotations
 
@@ -14,9 +15,10 @@ import pytest
 
 from measurements.cli import EXIT_INTERRUPTED
 from measurements.euroc.dataset import read_dataset
-from sim_world.export import ensure_dataset, main
+from scenarios.export import main
+from scenarios.registry import load_world
+from sim_world.export import ensure_dataset
 from sim_world.simulate import _read_flight
-from sim_world.spec import find_scenario, load_sim_spec, read_scenario_file
 
 FILES = ("imu0", "gps0", "gps0_reference", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
 
@@ -65,17 +67,17 @@ def test_outage_fixes_are_withheld_from_gps0_and_kept_in_gps0_reference(tmp_path
 
 
 def test_cache_hit_and_miss(tmp_path) -> None:
-    spec = load_sim_spec(read_scenario_file(find_scenario("ci_low_altitude")))
+    spec = load_world("ci_low_altitude")
     root, sim = ensure_dataset(spec, tmp_path)
     assert sim is not None and (root / "mav0").is_dir()
     again, sim2 = ensure_dataset(spec, tmp_path)
     assert again == root and sim2 is None
-    other, sim3 = ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_low_altitude")), seed=9), tmp_path)
+    other, sim3 = ensure_dataset(load_world("ci_low_altitude", seed=9), tmp_path)
     assert other != root and sim3 is not None
 
 
 def test_bad_inputs_are_one_line_exit_2_and_a_bug_exit_3(tmp_path, monkeypatch, capsys) -> None:
-    import sim_world.export
+    import scenarios.export
 
     binary, existing = tmp_path / "bin.yaml", tmp_path / "file"
     binary.write_bytes(bytes(range(256)))
@@ -92,15 +94,15 @@ def test_bad_inputs_are_one_line_exit_2_and_a_bug_exit_3(tmp_path, monkeypatch, 
     def broken(spec, progress=False, **_):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(sim_world.export, "simulate", broken)
+    monkeypatch.setattr(scenarios.export, "simulate", broken)
     monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
     assert main(["ci_low_altitude", "--out", str(tmp_path / "o"), "--no-progress"]) == 3
     assert "internal error: RuntimeError: boom (traceback in" in capsys.readouterr().err
 
 
 def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
-    spec4 = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=4)
-    ensure_dataset(load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3), tmp_path / "datasets")
+    spec4 = load_world("ci_outage", seed=4)
+    ensure_dataset(load_world("ci_outage", seed=3), tmp_path / "datasets")
     (flight,) = (tmp_path / "flights").glob("*.flight")
     root, sim = ensure_dataset(spec4, tmp_path / "datasets")  # flies nothing: the seed-3 flight is reused
     assert list((tmp_path / "flights").glob("*.flight")) == [flight] and sim is not None
@@ -111,7 +113,7 @@ def test_other_seeds_reuse_the_flight_and_get_the_same_bytes(tmp_path) -> None:
 
 
 def test_a_damaged_flight_cache_entry_is_flown_again(tmp_path, capsys) -> None:
-    spec = load_sim_spec(read_scenario_file(find_scenario("ci_outage")), seed=3)
+    spec = load_world("ci_outage", seed=3)
     first, _ = ensure_dataset(spec, tmp_path / "datasets")
     (flight,) = (tmp_path / "flights").glob("*.flight")
     data = bytearray(flight.read_bytes())
@@ -130,7 +132,7 @@ def test_ctrl_c_while_the_export_loads_is_one_line_and_130(tmp_path, after_s: fl
     """The simulator's modules take a second or two to import: a Ctrl-C then is the one line, not a traceback."""
     root = Path(__file__).resolve().parents[2]
     p = subprocess.Popen(
-        [sys.executable, "-m", "sim_world.export", "ci_outage", "--out", str(tmp_path / "ds"), "--no-progress"],
+        [sys.executable, "-m", "scenarios.export", "ci_outage", "--out", str(tmp_path / "ds"), "--no-progress"],
         cwd=root,
         stderr=subprocess.PIPE,
         text=True,
@@ -138,5 +140,5 @@ def test_ctrl_c_while_the_export_loads_is_one_line_and_130(tmp_path, after_s: fl
     time.sleep(after_s)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
-    assert p.returncode == EXIT_INTERRUPTED and err.strip() == "python -m sim_world.export: interrupted", err
+    assert p.returncode == EXIT_INTERRUPTED and err.strip() == "python -m scenarios.export: interrupted", err
     assert not (tmp_path / "ds").exists()
