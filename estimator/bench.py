@@ -33,7 +33,9 @@ RATES: dict[str, dict[str, float]] = {
 
 
 def matching_config(sc: SyntheticConfig) -> EkfConfig:
-    """An EkfConfig whose noise, lever arm, extrinsics and heading match the synthetic stream."""
+    """An EkfConfig whose noise, lever arm, extrinsics and heading match the synthetic stream; the optional
+    states that model errors the default stream does not have (barometer drift, GPS Gauss-Markov error, VO
+    scale) off, and the barometer's sigma the one these tests and the bench were set with."""
     return load_ekf_config(
         {
             "imu": {
@@ -43,8 +45,9 @@ def matching_config(sc: SyntheticConfig) -> EkfConfig:
                 "accelerometer_random_walk": sc.accelerometer_random_walk,
             },
             "init": {"heading_deg": float(np.degrees(sc.heading_rad))},
-            "gps": {"t_bg_m": list(sc.t_bg_m)},
-            "vo": {"T_bc": [list(r) for r in sc.T_bc]},
+            "gps": {"t_bg_m": list(sc.t_bg_m), "bias_state": False},
+            "baro": {"bias_state": False, "sigma_m": 0.5},
+            "vo": {"T_bc": [list(r) for r in sc.T_bc], "scale_state": False},
         }
     )
 

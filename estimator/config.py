@@ -98,11 +98,12 @@ class GpsConfig:
     # multipath episode (15-20 s in the gps_multipath scenario), which must only be rejected; PX4 EKF2 resets
     # after 7 s (EKF2_RESET_TIMEOUT_MAX).
     recovery_lockout_s: float = field(default=30.0, metadata={"range": _POS})
-    # Optional GPS position-error state (beyond the paper, off by default): the receiver's slowly wandering
-    # north/east error as first-order Gauss-Markov, stationary 1-sigma bias_sigma_m [m] per axis, correlation
-    # time bias_tau_s [s]. With it on, a fix's white sigma is sqrt(sigma^2 - bias_sigma_m^2) of its (floored,
-    # health-inflated) reported sigma, but at least bias_white_floor_m [m].
-    bias_state: bool = False
+    # GPS position-error state (beyond the paper; on: a receiver's error is correlated over minutes,
+    # docs/tuning.md): the receiver's slowly wandering north/east error as first-order Gauss-Markov, stationary
+    # 1-sigma bias_sigma_m [m] per axis, correlation time bias_tau_s [s]. With it on, a fix's white sigma is
+    # sqrt(sigma^2 - bias_sigma_m^2) of its (floored, health-inflated) reported sigma, but at least
+    # bias_white_floor_m [m].
+    bias_state: bool = True
     bias_sigma_m: float = field(default=1.4, metadata={"range": (1e-3, None)})
     bias_tau_s: float = field(default=180.0, metadata={"range": (1.0, None)})
     bias_white_floor_m: float = field(default=0.3, metadata={"range": (1e-3, None)})
@@ -113,18 +114,20 @@ class BaroConfig:
     """Barometer update (Eq. 41-42): height from ISA pressure relative to the first reading."""
 
     enabled: bool = True
-    sigma_m: float = field(default=0.5, metadata={"range": _POS})
+    sigma_m: float = field(default=0.35, metadata={"range": _POS})  # with the bias state taking the drift
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
-    # Optional height-bias state (beyond the paper, off by default): a random walk from N(0, bias_sigma_m^2);
-    # small at start, since the reference is taken at rest from the same barometer.
-    bias_state: bool = False
+    # Height-bias state (beyond the paper; on: the barometer drifts, and without it the filter is overconfident
+    # in z, docs/tuning.md): a random walk from N(0, bias_sigma_m^2); small at start, since the reference is
+    # taken at rest from the same barometer.
+    bias_state: bool = True
     bias_sigma_m: float = field(default=0.1, metadata={"range": _POS})
     bias_random_walk_m_sqrt_s: float = field(default=0.08, metadata={"range": (0.0, None)})  # m/sqrt(s)
 
 
 @dataclass(frozen=True)
-class VoConfig:
-    """VO update through the clone (Eq. 31-38) or, until ``pseudo_absolute_until_s``, pseudo-absolute."""
+class VoFusionConfig:
+    """The EKF's VO update (the ``estimator: vo:`` block): through the clone (Eq. 31-38) or, until
+    ``pseudo_absolute_until_s``, pseudo-absolute. The VO itself is ``estimator.vo.config.VoConfig``."""
 
     enabled: bool = True
     vo_mode: Literal["relative", "pseudo_absolute"] = "relative"
@@ -132,24 +135,26 @@ class VoConfig:
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
     T_bc: tuple[Row4, Row4, Row4, Row4] = _T_BC_FORWARD  # left camera pose in body (the paper's T_is)
     clone_time_tol_s: float = field(default=1e-6, metadata={"range": _POS})
-    # Optional VO-scale state (beyond the paper, off by default): the VO measures (1 + s) times the true
+    # VO-scale state (beyond the paper; on, docs/tuning.md): the VO measures (1 + s) times the true
     # translation, s a random walk from N(0, scale_sigma^2) with scale_random_walk_per_sqrt_s [1/sqrt(s)]. A
     # stereo VO's scale error is common to the frames of a map (sub-pixel disparity bias, depth errors held
     # fixed); GPS makes it observable, and through an outage it is carried over with a growing sigma.
-    scale_state: bool = False
+    scale_state: bool = True
     scale_sigma: float = field(default=0.02, metadata={"range": (1e-6, None)})
     scale_random_walk_per_sqrt_s: float = field(default=3e-4, metadata={"range": (0.0, None)})
 
 
 @dataclass(frozen=True)
 class EkfConfig:
-    """Everything the stochastic-cloning EKF needs."""
+    """Everything the stochastic-cloning EKF needs. The defaults are what every scenario flies (but for the
+    dataset's calibration, which ``estimator.configure`` adds, and ``scenarios/presets/tuning.yaml``'s in-flight
+    IMU inflation)."""
 
     imu: ImuNoiseConfig = field(default_factory=ImuNoiseConfig)
     init: InitConfig = field(default_factory=InitConfig)
     gps: GpsConfig = field(default_factory=GpsConfig)
     baro: BaroConfig = field(default_factory=BaroConfig)
-    vo: VoConfig = field(default_factory=VoConfig)
+    vo: VoFusionConfig = field(default_factory=VoFusionConfig)
     buffer_s: float = field(default=2.0, metadata={"range": (2.0, 60.0)})  # ring buffer (Sec. 4.4, Fig. 8)
     min_eigenvalue: float = field(default=1e-12, metadata={"range": (0.0, None)})  # SPD repair floor
     max_future_s: float = field(default=1.0, metadata={"range": (0.0, None)})  # measurement ahead of the IMU: refused

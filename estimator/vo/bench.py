@@ -1,7 +1,8 @@
 """``python -m estimator.vo.bench [DIR]``: VO frames/s on one core, with a per-stage breakdown; ``--drift``:
 VO-only drift (% of distance) of both configurations on the synthetic sequences; ``--prior-leak``: how much
-of a 1 %-biased IMU prior comes out in the VO's answer (vision-only default against the Eq. 8 blend);
-``--windowed``: NEES of the accumulated relative pose over windows of 1-300 frames (consistent: 3 each).
+of a 1 %-biased IMU prior comes out in the VO's answer (vision only against the Eq. 8 blend, the default);
+``--windowed``: NEES of the accumulated relative pose over windows of 1-300 frames (consistent: 3 each; vision
+only, the VO's own consistency).
 
 Without DIR the frames are synthetic (``estimator.vo.synthetic``) at 10 m and 150 m; with DIR they are read
 from an EuRoC dataset folder (``DIR/mav0/cam0/data/*.png``, ``cam1``, ``cam0/sensor.yaml``).
@@ -99,7 +100,7 @@ def windowed_nees(
     (each starting where the last ended) from one measurement's start; windows start at every measurement for
     w = 1 and at every quarter window beyond. Returns {w: (nees_t, nees_r, number of windows, mean frames)}."""
     seq = make_sequence(altitude_m, n_frames, seed=seed)
-    vo, rng = LongRangeStereoVO(config or VoConfig()), np.random.default_rng(seed)
+    vo, rng = LongRangeStereoVO(config or VoConfig(prior_in_estimate=False)), np.random.default_rng(seed)
     index = {f.t_s: k for k, f in enumerate(seq.frames)}
     links: list[tuple[int, int, RelativePose]] = []  # (anchor frame, frame, measurement)
     for k, f in enumerate(seq.frames):
@@ -170,7 +171,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.windowed:
         for alt in (12.0, 130.0):
             for seed in (1, 2):
-                cfg = VoConfig(relative_to=args.relative_to, subpixel=args.subpixel)
+                cfg = VoConfig(relative_to=args.relative_to, subpixel=args.subpixel, prior_in_estimate=False)
                 r = windowed_nees(alt, args.frames, (1, 10, 30, 100, 300), seed, cfg)
                 parts = "; ".join(f"{w}: {t:.2f} / {q:.2f} (n {n}, {f:.0f} fr)" for w, (t, q, n, f) in r.items())
                 print(f"windowed NEES translation / rotation {alt:.0f} m seed {seed}: {parts}")

@@ -42,11 +42,12 @@ class VoConfig:
     # pose tracking (Eq. 8-14)
     sigma_px: float = field(default=0.2, metadata=_r(1e-3, None))  # reprojection 1-sigma (KLT accuracy)
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
-    # Eq. 8: the IMU prior starts the optimiser and guides matching; it enters the estimate (the paper's
-    # blend with weight w = reprojection_weight) only with prior_in_estimate, an ablation: the EKF that made
-    # the prior fuses the VO's answer, so the blend feeds the EKF its own prediction back as vision.
-    prior_in_estimate: bool = False
-    reprojection_weight: float = field(default=0.5, metadata=_r(0.0, 1.0))  # Eq. 8 w, in [0, 1)
+    # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
+    # estimate (the paper's blend, weight w = reprojection_weight). On until the VO's correlated errors are fused
+    # as such (issue 11, docs/tuning.md), though the EKF that made the prior fuses the VO's answer, so the blend
+    # feeds the EKF some of its own prediction back as vision; w = 0.9, not 0.5: a heavier prior fed back more.
+    prior_in_estimate: bool = True
+    reprojection_weight: float = field(default=0.9, metadata=_r(0.0, 1.0))  # Eq. 8 w, in [0, 1)
     lm_iterations: int = field(default=10, metadata=_r(1, 100))
     min_variance_factor: float = field(default=1.0, metadata=_r(0.0, None))  # floor of the a-posteriori factor
     min_inliers: int = field(default=15, metadata=_r(6, None))

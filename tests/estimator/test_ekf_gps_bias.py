@@ -94,7 +94,7 @@ def test_initial_covariance_about_the_first_fix() -> None:
 
 def test_gps_sigmas_split_white_part() -> None:
     on = GpsConfig(bias_state=True, bias_sigma_m=SIGMA_B, bias_white_floor_m=0.3)
-    assert gps_sigmas(_fix(1.5), GpsConfig())[0] == 1.5
+    assert gps_sigmas(_fix(1.5), GpsConfig(bias_state=False))[0] == 1.5
     assert gps_sigmas(_fix(1.5), on)[0] == pytest.approx(math.sqrt(1.5**2 - SIGMA_B**2))
     assert gps_sigmas(_fix(1.0), on)[0] == 0.3  # below sigma_b: the white floor
     assert gps_sigmas(_fix(1.5, num_sats=4), on)[0] == pytest.approx(math.sqrt(3.0**2 - SIGMA_B**2))  # health x2
@@ -115,8 +115,8 @@ def test_reset_keeps_the_error_state_consistent() -> None:
     assert np.linalg.eigvalsh(P_r).min() > -1e-9
 
 
-def test_config_defaults_off_and_bad_values_named() -> None:
-    assert not EkfConfig().gps.bias_state
+def test_config_default_is_what_the_scenarios_fly_and_bad_values_are_named() -> None:
+    assert EkfConfig().gps.bias_state  # on: scenarios/presets/tuning.yaml no longer switches it on
     with pytest.raises(ConfigError, match=r"ekf\.gps\.bias_tau_s"):
         load_ekf_config({"gps": {"bias_tau_s": 0.0}})
     with pytest.raises(ConfigError, match=r"ekf\.gps\.bias_sigma_m"):

@@ -69,7 +69,10 @@ def test_high_altitude_long_range_accuracy_and_beats_static(high_sequence: Synth
 
 def test_prior_is_used(high_sequence: SyntheticSequence) -> None:
     _, outs, s = _run(
-        high_sequence, VoConfig(relative_to="previous_frame"), with_prior=True, frames=high_sequence.frames[:20]
+        high_sequence,
+        VoConfig(relative_to="previous_frame", prior_in_estimate=False),
+        with_prior=True,
+        frames=high_sequence.frames[:20],
     )
     assert all(o is not None for o in outs[1:])
     assert s["rel_trans"] < 0.08
@@ -119,7 +122,7 @@ def test_fast_rotation_is_tracked_with_the_imu_prior() -> None:
     """Sec. 3.5: random 5 deg yaw jumps every frame (~30 px image motion, no constant velocity). The
     prior-guided search tracks every frame; without a prior most frames are lost."""
     seq = make_sequence(10.0, 20, seed=6, yaw_jitter_deg=5.0)
-    _, with_prior, s = _run(seq, VoConfig(relative_to="previous_frame"), with_prior=True)
+    _, with_prior, s = _run(seq, VoConfig(relative_to="previous_frame", prior_in_estimate=False), with_prior=True)
     _, without, _ = _run(seq, VoConfig(relative_to="previous_frame"))
     assert all(o is not None for o in with_prior[1:])
     assert s["rel_trans"] < 0.03 and s["rot_deg"] < 0.05
@@ -138,10 +141,10 @@ def test_long_range_keyframes_follow_the_parallax_threshold(high_sequence: Synth
 
 def test_biased_prior_does_not_leak_into_the_vision_only_answer() -> None:
     """Sec. 3.5 / issue 11: a prior 1 % too long along track (1 cm sigma, a GPS-aided EKF's) at 130 m. Vision
-    only (default), the VO's translation moves by under 5 % of the prior's error; the Eq. 8 blend (w = 0.9,
-    the ablation) takes on most of it (measured 76 % over 60 frames: ``python -m estimator.vo.bench
+    only, the VO's translation moves by under 5 % of the prior's error; the Eq. 8 blend (w = 0.9, the
+    default) takes on most of it (measured 76 % over 60 frames: ``python -m estimator.vo.bench
     --prior-leak``) while reporting the same vision-only sigma."""
-    vision = prior_leak(130.0, 20, VoConfig())
+    vision = prior_leak(130.0, 20, VoConfig(prior_in_estimate=False))
     blend = prior_leak(130.0, 20, VoConfig(prior_in_estimate=True, reprojection_weight=0.9))
     assert abs(vision["leak"]) < 0.05
     assert blend["leak"] > 0.4
@@ -151,8 +154,8 @@ def test_biased_prior_does_not_leak_into_the_vision_only_answer() -> None:
 def test_keyframe_measurements_chain_from_keyframe_to_keyframe(high_sequence: SyntheticSequence) -> None:
     """relative_to: keyframe: one answer per keyframe, each from the previous answer's frame (the anchor), the
     prior taken from the anchor too; the chained answers reach the truth as the frame-to-frame ones do."""
-    vo, outs, kf = _run(high_sequence, VoConfig(relative_to="keyframe"), with_prior=True)
-    _, _, fr = _run(high_sequence, VoConfig(relative_to="previous_frame"), with_prior=True)
+    vo, outs, kf = _run(high_sequence, VoConfig(relative_to="keyframe", prior_in_estimate=False), with_prior=True)
+    _, _, fr = _run(high_sequence, VoConfig(relative_to="previous_frame", prior_in_estimate=False), with_prior=True)
     answers = [o for o in outs if o is not None]
     assert 3 <= len(answers) < 0.5 * len(outs)  # fewer measurements than frames
     for prev, o in itertools.pairwise(answers):
