@@ -136,3 +136,20 @@ def test_user_scenario_file(tmp_path) -> None:
     path.write_text("name: [unclosed\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_scenario(str(path))
+
+
+def test_the_library_defaults_are_what_the_scenarios_fly() -> None:
+    """One source of defaults (issue 12): the harness adds only its airframe's in-flight IMU inflation to
+    ``EkfConfig()`` and nothing to ``VoConfig()``; a scenario without its own blocks flies exactly that."""
+    from estimator.config import load_ekf_config
+    from estimator.vo.config import VoConfig
+    from scenarios.registry import read_scenario_file
+    from scenarios.spec import harness_tuning
+
+    tuning = harness_tuning()
+    assert tuning == {"estimator": {"imu": {"in_flight_inflation": tuning["estimator"]["imu"]["in_flight_inflation"]}}}
+    plain = [n for n in known_scenarios() if not {"estimator", "vo"} & set(read_scenario_file(find_scenario(n)))]
+    assert "ci_outage" in plain and "gps_outage_500s" in plain
+    for name in plain:
+        sc = load_scenario(name)
+        assert sc.vo == VoConfig() and sc.estimator == load_ekf_config(tuning["estimator"], "estimator"), name
