@@ -22,17 +22,6 @@ from typing import NoReturn
 EXIT_OK, EXIT_GATE_FAILED, EXIT_USAGE, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 
-def exit_quietly_on_interrupt(prog: str) -> None:
-    """Until :func:`guarded` takes over, Ctrl-C ends the process at once with the one line and 130: for the
-    seconds a CLI whose module imports the simulator spends loading, before it has written anything."""
-
-    def interrupted(signum: int, frame: object) -> None:
-        print(f"{prog}: interrupted", file=sys.stderr)
-        os._exit(EXIT_INTERRUPTED)
-
-    signal.signal(signal.SIGINT, interrupted)
-
-
 def guarded(main: Callable[[], int], prog: str) -> int:
     """``main()``'s exit code; Ctrl-C is one line and 130, an unexpected exception one line and 3 with its
     traceback saved to a log file that the line names."""

@@ -8,10 +8,16 @@ only its world sections are used (the runner's are not validated here). Exit cod
 
 from __future__ import annotations
 
-if __name__ == "__main__":  # a Ctrl-C while the simulator's modules load: the one line and 130, no traceback
-    from measurements.cli import exit_quietly_on_interrupt
+if __name__ == "__main__":  # a Ctrl-C while the modules load: the one line and 130, no traceback. Stdlib only and
+    import os  # first: importing any project module imports numpy, which takes seconds on a loaded machine;
+    import signal  # ``guarded`` takes over once main() runs
+    import sys
 
-    exit_quietly_on_interrupt("python -m scenarios.export")
+    def _interrupted(signum: int, frame: object) -> None:
+        sys.stderr.write("python -m scenarios.export: interrupted\n")
+        os._exit(130)  # measurements.cli.EXIT_INTERRUPTED
+
+    signal.signal(signal.SIGINT, _interrupted)
 
 import argparse
 import shutil
