@@ -13,3 +13,8 @@ gates:
   - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.55, truth: paper}  # paper Table 2: 0.5535 m
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 5.0, comparison: min}  # IMU alone drifts
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}  # IMU alone drifts
+  # Against the true truth, at the ceilings that ekf_ideal_vo measures (median of 10 seeds over the outage,
+  # `python -m scenarios.campaign gps_outage_500s --seeds 10`, commit 3a37181): x 4.01, y 5.22, z 1.50 m.
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 4.01}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 5.22}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 1.50}

@@ -30,8 +30,9 @@ def test_gps_outage_500s_is_the_papers_flight() -> None:
     sc = load_scenario("gps_outage_500s")
     assert sc.sim.mission.name == "paper_flight"
     assert [(e.type, e.t0_s) for e in sc.sim.timeline] == [("gps_outage", 500.0)]
-    gates = {(g.variant, g.metric): g.threshold for g in sc.gates}
-    assert gates[("ekf", "rmse_m.x")] == 3.57 and gates[("ekf", "rmse_m.z")] == 0.55
+    gates = {(g.variant, g.metric, g.truth): g.threshold for g in sc.gates}
+    assert gates[("ekf", "rmse_m.x", "paper")] == 3.57 and gates[("ekf", "rmse_m.z", "paper")] == 0.55  # Table 2
+    assert gates[("ekf", "rmse_m.x", "true")] == 4.01  # the ideal-VO ceiling
 
 
 def test_seed_override() -> None:
