@@ -13,3 +13,8 @@ gates:
   - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.59, truth: paper}  # paper Table 2: 0.5859 m
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 5.0, comparison: min}
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 5.0, comparison: min}
+  # Against the true truth, at the ceilings that ekf_ideal_vo measures (median of 10 seeds over the outage,
+  # `python -m scenarios.campaign gps_outage_300s --seeds 10`, commit 3a37181): x 1.40, y 1.33, z 0.65 m.
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 1.40}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 1.33}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.65}
