@@ -29,7 +29,7 @@ from estimator.updates import frames
 from estimator.updates.baro import BaroReference, baro_height_m, update_baro
 from estimator.updates.gps_control import gps_observation, gps_sigmas, update_gps
 from estimator.updates.vo_pseudo_absolute import update_vo_pseudo_absolute
-from estimator.updates.vo_relative import predict_relative, update_vo_relative, vo_relative_jacobian
+from estimator.updates.vo_relative import predicted_measurement, update_vo_relative
 from measurements import BaroSample, GpsFix, ImuSample, RelativePose, UpdateRecord
 
 _SYMMETRISE_EVERY = 100  # IMU steps between explicit symmetrisations of P during pure propagation
@@ -273,9 +273,8 @@ class Ekf:
         x, P = xp
         if abs(x.t_clone_s - t_from_s) > self.config.vo.clone_time_tol_s:
             return None
-        dR, dp = predict_relative(x)
-        H = vo_relative_jacobian(x, np.zeros(3))
-        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, (1.0 + x.s_vo) * dp, H @ P @ H.T)
+        dR, p_b, H = predicted_measurement(x)
+        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, p_b, H @ P @ H.T)
         return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior")
 
     def state_at(self, t_s: float) -> tuple[NavState, np.ndarray] | None:

@@ -137,9 +137,7 @@ class ErrorJacobians:
         tau_gps_s: float = math.inf,
         sigma_vo_scale_rw: float = 0.0,
     ) -> None:
-        n_w = (
-            W_IDX.dim
-        )  # W of Eq. 23, plus the optional baro-bias and VO-scale random walks and GPS-error driving noise
+        n_w = W_IDX.dim  # W of Eq. 23 and the optional states' driving noises
         self.JL = np.zeros((IDX.dim, IDX.dim + n_w))
         self.J = self.JL[:, : IDX.dim]
         self.L = self.JL[:, IDX.dim :]
@@ -156,8 +154,10 @@ class ErrorJacobians:
         self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
         self._L_rows = np.concatenate([np.arange(slot.start, slot.stop) for slot, _ in _DIAGONAL])
         self._L_cols = np.concatenate([np.arange(w.start, w.stop) for _, w in _DIAGONAL])
-        rw_sig = [sigma_baro_rw, sigma_vo_scale_rw]
-        self._L_sig = np.append(np.repeat([-sigma_g, -sigma_a, sigma_bg, sigma_ba], 3), rw_sig)
+        sigmas = (-sigma_g, -sigma_a, sigma_bg, sigma_ba, sigma_baro_rw, sigma_vo_scale_rw)  # in _DIAGONAL's order
+        self._L_sig = np.concatenate(
+            [np.full(slot.stop - slot.start, s) for (slot, _), s in zip(_DIAGONAL, sigmas, strict=True)]
+        )
 
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
             return (rows.start + r) * (IDX.dim + n_w) + col0 + cols.start + c

@@ -48,7 +48,8 @@ _ROWS = (
                 frames=True, rerun_frames=True),
     VariantKind("ekf_no_vo", "ekf", "IMU, GPS and barometer"),
     VariantKind("vo_only", "vo", "the long-range stereo VO alone, chained, with a gyro prior only",
-                frames=True, alignment="origin", covariance=False),
+                frames=True, vo_overrides=(("relative_to", "previous_frame"),), alignment="origin",
+                covariance=False),
     VariantKind("ekf_ideal_vo", "ekf", "IMU, GPS, barometer and the dataset's ideal relative poses (truth with "
                 "the VO's stated noise)", ideal_vo=True),
     VariantKind("ekf_stereo_vo", "ekf", "the EKF with a static-baseline stereo VO (the long-range mechanisms off)",

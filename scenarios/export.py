@@ -57,6 +57,7 @@ def _main(argv: list[str] | None) -> int:
         spec = load_world(args.scenario, seed=args.seed)
         if args.out.exists() and not args.out.is_dir():
             raise ConfigError(f"--out: {args.out} is an existing file; give a folder")
+        bag = None if args.format == "euroc" else _bag_path(args.out, spec.name, args.format)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_USAGE
@@ -69,8 +70,8 @@ def _main(argv: list[str] | None) -> int:
     try:
         if args.format == "euroc":
             write_dataset(sim, args.out, images=args.images, progress=not args.no_progress, max_frames=args.frames)
-        elif _write_bag(sim, args.out, args.format, args.images, args.frames, not args.no_progress) is None:
-            return EXIT_USAGE
+        else:
+            _write_bag(sim, args.out, bag, args.format, args.images, args.frames, not args.no_progress)
     except BaseException:  # Ctrl-C or an error: no half dataset folder (one that was there is left alone)
         if created:
             shutil.rmtree(args.out, ignore_errors=True)
@@ -85,14 +86,22 @@ def _main(argv: list[str] | None) -> int:
     return EXIT_OK
 
 
-def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int | None, progress: bool) -> Path | None:
-    """The EuRoC folder in a temporary folder beside ``out``, then as a bag (``measurements.euroc.rosbag``)."""
-    from measurements.euroc.rosbag import bag_path, write_bag
+def _bag_path(out: Path, name: str, fmt: str) -> Path:
+    """Where the bag goes; one that exists is refused before anything is simulated (never overwritten)."""
+    from measurements.euroc.rosbag import bag_path
 
-    path = bag_path(out, sim.spec.name, fmt)  # type: ignore[arg-type]
+    path = bag_path(out, name, fmt)  # type: ignore[arg-type]
     if path.exists():
-        print(f"error: {path}: exists (a bag is never overwritten)", file=sys.stderr)
-        return None
+        raise ConfigError(f"{path}: exists (a bag is never overwritten)")
+    return path
+
+
+def _write_bag(
+    sim: Simulation, out: Path, path: Path, fmt: str, images: bool, frames: int | None, progress: bool
+) -> None:
+    """The EuRoC folder in a temporary folder beside ``out``, then as the bag ``path`` (measurements.euroc.rosbag)."""
+    from measurements.euroc.rosbag import write_bag
+
     tmp = Path(tempfile.mkdtemp(prefix=".euroc.", dir=out))
     try:
         write_dataset(sim, tmp, images=images, progress=progress, max_frames=frames)
@@ -100,7 +109,6 @@ def _write_bag(sim: Simulation, out: Path, fmt: str, images: bool, frames: int |
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"wrote {path}: " + ", ".join(f"{t} {n}" for t, n in counts.items()))
-    return path
 
 
 if __name__ == "__main__":

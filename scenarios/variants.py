@@ -130,8 +130,7 @@ def run_vo_only_variant(
     T_bc = np.asarray(ekf.vo.T_bc)
     tee = _Tee(frames)
     priors = _gyro_priors(ds.imu, tee, T_bc, ekf)
-    chained = replace(vo_config_for(KINDS[name], vo), relative_to="previous_frame")  # chained frame by frame
-    odometry = LongRangeStereoVO(chained)
+    odometry = LongRangeStereoVO(vo_config_for(KINDS[name], vo))  # its row: frame to frame, for the chain
     t0 = time.perf_counter()
     traj = run_vo_only(tee, odometry, T_nc0, priors)
     wall = time.perf_counter() - t0

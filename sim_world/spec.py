@@ -8,6 +8,7 @@ written as the dataset's ``scenario.yaml``.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from dataclasses import dataclass, field
@@ -74,12 +75,20 @@ class SimSpec:
 def _digest(data: dict[str, Any]) -> str:
     """sha256 of ``data`` and of the simulator's source code, 16 hex digits."""
     h = hashlib.sha256(json.dumps(data, sort_keys=True).encode())
+    h.update(_simulator_source())
+    return h.hexdigest()[:16]
+
+
+@functools.cache
+def _simulator_source() -> bytes:
+    """The simulator's source code, read once per process (every cache key hashes it)."""
+    parts = []
     for root in (Path(__file__).parent, Path(__file__).parents[1] / "measurements"):
         for src in sorted(root.rglob("*")):
             # The renderer makes no dataset file except the camera calibration (images are streamed).
             if src.suffix in (".py", ".yaml", ".xml") and ("render" not in src.parts or src.name == "calibration.py"):
-                h.update(src.read_bytes())
-    return h.hexdigest()[:16]
+                parts.append(src.read_bytes())
+    return b"".join(parts)
 
 
 def type_name(event: Any) -> str:

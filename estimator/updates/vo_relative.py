@@ -30,9 +30,16 @@ def predict_relative(x: NavState) -> tuple[np.ndarray, np.ndarray]:
     return x.R_l.T @ x.R_nb, x.R_l.T @ (x.p_n - x.p_l)
 
 
-def vo_relative_jacobian(x: NavState, r_theta: np.ndarray) -> np.ndarray:
-    """H (6 x IDX.dim) of Eq. 32-34 (translation rows, rotation rows), exact at the rotation residual ``r_theta``."""
-    return _jacobian(x, *predict_relative(x), r_theta)
+def predicted_measurement(x: NavState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What the VO should measure at the estimate, (dR, (1 + s) dp) of Eq. 31, and H (6 x IDX.dim) of Eq. 32-34
+    at zero rotation residual: the IMU-integral prior and its Jacobian (Eq. 34)."""
+    dR, dp = predict_relative(x)
+    return dR, _measured_translation(x, dp), _jacobian(x, dR, dp, np.zeros(3))
+
+
+def _measured_translation(x: NavState, dp: np.ndarray) -> np.ndarray:
+    """The translation the VO reports for a true ``dp``: (1 + s) dp (s = 0 without the VO-scale state)."""
+    return (1.0 + x.s_vo) * dp
 
 
 def _jacobian(x: NavState, dR: np.ndarray, dp: np.ndarray, r_theta: np.ndarray) -> np.ndarray:
@@ -54,7 +61,7 @@ def vo_relative_model(
     """Residual of Eq. 35 and H of Eq. 34 for a body-frame relative pose with covariance (trans, rot)."""
     dR, dp = predict_relative(x)
     r_theta = log_vec(dR.T @ R_b0b1)
-    r = np.concatenate([p_b0b1 - (1.0 + x.s_vo) * dp, r_theta])
+    r = np.concatenate([p_b0b1 - _measured_translation(x, dp), r_theta])
     return MeasurementModel("vo", t_s, r, _jacobian(x, dR, dp, r_theta), cov_b, gate)
 
 

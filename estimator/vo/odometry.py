@@ -4,9 +4,9 @@ Per frame: guided KLT of every landmark from its IMU-predicted position (Sec. 3.
 along rows, motion-only LM with the IMU-integral constraint (Eq. 8-14), the inverse-depth filter for
 candidates (Sec. 3.3), and on keyframes multi-view triangulation (Sec. 3.2), local BA (Sec. 3.4) and new
 features, triangulated by the static baseline in stereo mode or queued as candidates in long-range mode
-(Sec. 3.1). Returns the relative pose from its anchor: the previous keyframe at each new keyframe
-(``relative_to: keyframe``, the default, issue 11 Sec. 2) or the previous frame at every frame
-(``previous_frame``, the paper's Sec. 4.3); None at the frames in between, and on tracking loss (then it
+(Sec. 3.1). Returns the relative pose from its anchor: the previous frame at every frame
+(``relative_to: previous_frame``, the default, the paper's Sec. 4.3) or the previous keyframe at each new
+keyframe (``keyframe``, issue 11 Sec. 2); None at the frames in between, and on tracking loss (then it
 re-initialises, takes the frame as its new anchor and counts the event in ``tracking_losses``).
 """
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from measurements.cli import EXIT_INTERRUPTED
+from measurements.cli import EXIT_INTERRUPTED, EXIT_USAGE
 from measurements.euroc.dataset import read_dataset
 from scenarios.export import main
 from scenarios.registry import load_world
@@ -142,3 +142,12 @@ def test_ctrl_c_while_the_export_loads_is_one_line_and_130(tmp_path, after_s: fl
     _, err = p.communicate(timeout=60)
     assert p.returncode == EXIT_INTERRUPTED and err.strip() == "python -m scenarios.export: interrupted", err
     assert not (tmp_path / "ds").exists()
+
+
+def test_an_existing_bag_is_refused_before_anything_is_simulated(tmp_path, capsys, monkeypatch) -> None:
+    import scenarios.export as export
+
+    (tmp_path / "ci_outage").mkdir()  # where the ROS 2 bag of ci_outage would go
+    monkeypatch.setattr(export, "simulate", lambda *a, **k: pytest.fail("simulated before the check"))
+    assert export.main(["ci_outage", "--format", "rosbag2", "--out", str(tmp_path)]) == EXIT_USAGE
+    assert capsys.readouterr().err.strip() == f"error: {tmp_path / 'ci_outage'}: exists (a bag is never overwritten)"
