@@ -18,6 +18,8 @@ true disparity, and per bin of its fractional part (where a pull toward whole pi
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import itertools
 import sys
 from dataclasses import dataclass
 
@@ -32,7 +34,8 @@ R_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 PLANE_TOL_PX = 0.01  # largest residual of the disparity to its plane over a feature's window
 WINDOW_MARGIN_PX = 2  # around the matcher's patch
 OCCLUSION_TOL = 0.01  # relative depth disagreement of the right camera at the matched point
-BIN_EDGES_PX = np.concatenate([np.round(np.arange(0.1, 2.0, 0.1), 1), [2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 32.0, 64.0]])
+NEAR_EDGES_PX = [2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 32.0, 64.0]
+BIN_EDGES_PX = np.concatenate([np.round(np.arange(0.1, 2.0, 0.1), 1), NEAR_EDGES_PX])
 FRACTION_EDGES = np.round(np.arange(0.0, 1.01, 0.1), 1)
 FAR_RANGE_PX = (0.1, 2.0)  # the long-range disparities of issue 11, Sec. 3
 
@@ -92,27 +95,55 @@ def true_disparity(
         a, b = uv[i, 0] - u0[i], uv[i, 1] - v0[i]
         q = disp[v0[i] : v0[i] + 2, u0[i] : u0[i] + 2]
         d = (1 - b) * ((1 - a) * q[0, 0] + a * q[0, 1]) + b * ((1 - a) * q[1, 0] + a * q[1, 1])
-        ur, vr = int(round(uv[i, 0] - d)), int(round(uv[i, 1]))
+        ur, vr = round(uv[i, 0] - d), round(uv[i, 1])
         if not 0 <= ur < w or abs(z_right[vr, ur] * d / fb_px_m - 1.0) > OCCLUSION_TOL:
             continue
         out[i] = d
     return out
 
 
+def _block_depth(z: np.ndarray, n: int) -> np.ndarray:
+    h, w = z.shape[0] // n, z.shape[1] // n
+    blocks = z.reshape(h, n, w, n)
+    with np.errstate(divide="ignore"):
+        return np.where(np.isinf(blocks).any(axis=(1, 3)), np.inf, 1.0 / (1.0 / blocks).mean(axis=(1, 3)))
+
+
+def render_pair(renderer, p_w: np.ndarray, R_wb: np.ndarray, supersample: int, t_s: float | None):
+    """(left, right) uint8 images and (left, right) depth maps at the base resolution of a renderer whose camera
+    is ``supersample`` times finer: each image pixel the mean of supersample x supersample rendered ones (a
+    sensor pixel's area), each depth the harmonic mean (the mean disparity, exact over a plane; inf if any is).
+    Noise (``renderer.expose`` at ``t_s``) is added at the base resolution; ``t_s`` None: the clean images."""
+    clean = renderer.render_clean(p_w, R_wb)
+    z = renderer.depth(p_w, R_wb)
+    if supersample > 1:
+        n = supersample
+        h, w = clean[0].shape[0] // n, clean[0].shape[1] // n
+        clean = [img.reshape(h, n, w, n).astype(np.float32).mean(axis=(1, 3)) for img in clean]
+        z = [_block_depth(zz, n) for zz in z]
+    if t_s is None:
+        images = [np.clip(np.rint(img), 0, 255).astype(np.uint8) for img in clean]
+    else:
+        frame = renderer.expose(t_s, *clean)
+        images = [frame.left, frame.right]
+    return images[0], images[1], z[0], z[1]
+
+
 def measure(
-    renderer, poses: list[tuple[np.ndarray, np.ndarray]], config: VoConfig, modes: tuple[str, ...], clean: bool
+    renderer,
+    poses: list[tuple[np.ndarray, np.ndarray]],
+    config: VoConfig,
+    modes: tuple[str, ...],
+    clean: bool = False,
+    supersample: int = 1,
 ) -> Samples:
     """Features and matches as the VO finds them at a keyframe, on each pose's frame (noisy, or clean)."""
     c, calib = config, renderer.calib
-    fb = calib.fx_px * calib.baseline_m
+    fb = calib.fx_px * calib.baseline_m / supersample
     half_window = c.stereo_patch_radius_px + WINDOW_MARGIN_PX
     true, err = [], {m: [] for m in modes}
     for k, (p_w, R_wb) in enumerate(poses):
-        left, right = renderer.render_clean(p_w, R_wb)
-        if not clean:
-            frame = renderer.expose(0.1 * k, left, right)
-            left, right = frame.left, frame.right
-        z_left, z_right = renderer.depth(p_w, R_wb)
+        left, right, z_left, z_right = render_pair(renderer, p_w, R_wb, supersample, None if clean else 0.1 * k)
         uv = detect_grid(
             left, np.zeros((0, 2)), c.grid_cols, c.grid_rows, c.features_per_cell, c.fast_threshold,
             c.klt_window_px // 2 + 2,
@@ -133,7 +164,7 @@ def measure(
 def bin_stats(key: np.ndarray, error: np.ndarray, edges: np.ndarray, min_count: int = 1) -> list[BinStats]:
     """Median and robust sigma (1.4826 MAD) of the finite ``error`` per bin [lo, hi) of ``key``."""
     rows = []
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+    for lo, hi in itertools.pairwise(edges):
         e = error[(key >= lo) & (key < hi) & np.isfinite(error)]
         if len(e) < min_count:
             continue
@@ -204,17 +235,22 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=1, help="poses (the image noise seed is the renderer's, 7)")
     p.add_argument("--modes", nargs="+", default=sorted(SUBPIXEL), choices=sorted(SUBPIXEL))
     p.add_argument("--clean", action="store_true", help="noise-free images (the matcher's systematic error)")
+    p.add_argument(
+        "--supersample", type=int, default=1, help="render N times finer and average N x N pixels (a pixel's area)"
+    )
     p.add_argument("--png", default="", help="write the bias and sigma plot here")
     args = p.parse_args(argv)
-    if args.frames < 1 or any(a <= 0 for a in args.altitudes):
-        print("error: --frames must be >= 1 and --altitudes > 0 m", file=sys.stderr)
+    if args.frames < 1 or args.supersample < 1 or any(a <= 0 for a in args.altitudes):
+        print("error: --frames and --supersample must be >= 1 and --altitudes > 0 m", file=sys.stderr)
         return 2
     from sim_world.render import CameraConfig, GLUnavailableError, RenderWorldConfig, StereoRenderer
     from sim_world.terrain import Terrain
 
     terrain = Terrain()
+    cam, n = CameraConfig(), args.supersample
+    cam = dataclasses.replace(cam, width_px=n * cam.width_px, height_px=n * cam.height_px, fx_px=n * cam.fx_px)
     try:
-        renderer = StereoRenderer(RenderWorldConfig(), CameraConfig(), terrain, seed=7)
+        renderer = StereoRenderer(RenderWorldConfig(), cam, terrain, seed=7)
     except GLUnavailableError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -222,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
     with renderer:
         for alt in args.altitudes:
             poses = level_poses(terrain, alt, args.frames, args.seed)
-            results[alt] = measure(renderer, poses, VoConfig(), tuple(args.modes), args.clean)
+            results[alt] = measure(renderer, poses, VoConfig(), tuple(args.modes), args.clean, n)
             print(report(alt, results[alt]), flush=True)
     if args.png:
         write_png(args.png, results)
