@@ -37,6 +37,7 @@ OCCLUSION_TOL = 0.01  # relative depth disagreement of the right camera at the m
 NEAR_EDGES_PX = [2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 32.0, 64.0]
 BIN_EDGES_PX = np.concatenate([np.round(np.arange(0.1, 2.0, 0.1), 1), NEAR_EDGES_PX])
 FRACTION_EDGES = np.round(np.arange(0.0, 1.01, 0.1), 1)
+TICKS_PX = (0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0)
 FAR_RANGE_PX = (0.1, 2.0)  # the long-range disparities of issue 11, Sec. 3
 
 
@@ -207,6 +208,7 @@ def write_png(path: str, results: dict[float, Samples]) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     from measurements.io import atomic_open
 
@@ -221,6 +223,9 @@ def write_png(path: str, results: dict[float, Samples]) -> None:
         axes[0, j].axhspan(-0.005, 0.005, color="0.85")
         axes[0, j].set(xscale="log", title=f"{alt:g} m above ground", ylabel="median error (px)")
         axes[1, j].set(xscale="log", xlabel="true disparity (px)", ylabel="robust sigma (px)")
+        for ax in axes[:, j]:
+            ax.set_xticks(TICKS_PX, [f"{t:g}" for t in TICKS_PX])
+            ax.xaxis.set_minor_formatter(NullFormatter())
         axes[0, j].legend()
     fig.tight_layout()
     with atomic_open(path, "wb") as f:
