@@ -138,7 +138,8 @@ def measure(
     clean: bool = False,
     supersample: int = 1,
 ) -> Samples:
-    """Features and matches as the VO finds them at a keyframe, on each pose's frame (noisy, or clean)."""
+    """Features and matches as the VO finds them at a keyframe, on each pose's frame (noisy, or ``clean``), from a
+    renderer whose camera is ``supersample`` times the sensor's (see :func:`render_pair`)."""
     c, calib = config, renderer.calib
     fb = calib.fx_px * calib.baseline_m / supersample
     half_window = c.stereo_patch_radius_px + WINDOW_MARGIN_PX
