@@ -11,7 +11,7 @@ from estimator.config import InitConfig
 from estimator.state import IDX, GpsRecovery, NavState
 from measurements import so3
 
-_P_NE = slice(IDX.p.start, IDX.p.start + 2)  # north/east position
+_P_NE = slice(IDX.p_nb.start, IDX.p_nb.start + 2)  # north/east position
 
 
 def roll_pitch_from_specific_force(f_b: np.ndarray) -> tuple[float, float]:
@@ -47,15 +47,15 @@ def initial_state(
     x = x._replace(gps=GpsRecovery(last_accept_t_s=t_s))  # the first fix made the nav origin
     P = np.zeros((IDX.dim, IDX.dim))
     s_h = max(cfg.sigma_p_m, h_acc_m, gps_bias_sigma_m)
-    P[IDX.p, IDX.p] = np.diag([s_h**2, s_h**2, cfg.sigma_p_m**2])
+    P[IDX.p_nb, IDX.p_nb] = np.diag([s_h**2, s_h**2, cfg.sigma_p_m**2])
     b2 = gps_bias_sigma_m**2 * np.eye(2)
     P[IDX.b_gps, IDX.b_gps] = b2
     P[IDX.b_gps, _P_NE] = P[_P_NE, IDX.b_gps] = -b2
     rp, yw = math.radians(cfg.sigma_roll_pitch_deg), math.radians(cfg.sigma_yaw_deg)
-    P[IDX.theta, IDX.theta] = R.T @ np.diag([rp**2, rp**2, yw**2]) @ R  # nav-frame sigmas -> body (Remark 1)
-    P[IDX.v, IDX.v] = cfg.sigma_v_m_s**2 * np.eye(3)
-    P[IDX.bg, IDX.bg] = cfg.sigma_bg_rad_s**2 * np.eye(3)
-    P[IDX.ba, IDX.ba] = cfg.sigma_ba_m_s2**2 * np.eye(3)
+    P[IDX.theta_nb, IDX.theta_nb] = R.T @ np.diag([rp**2, rp**2, yw**2]) @ R  # nav-frame sigmas -> body (Remark 1)
+    P[IDX.v_b, IDX.v_b] = cfg.sigma_v_m_s**2 * np.eye(3)
+    P[IDX.b_g, IDX.b_g] = cfg.sigma_bg_rad_s**2 * np.eye(3)
+    P[IDX.b_a, IDX.b_a] = cfg.sigma_ba_m_s2**2 * np.eye(3)
     P[IDX.b_baro, IDX.b_baro] = baro_bias_sigma_m**2
     P[IDX.s_vo, IDX.s_vo] = vo_scale_sigma**2
     P[IDX.clone, :] = P[IDX.pose, :]

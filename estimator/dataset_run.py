@@ -80,7 +80,7 @@ def write_run(out_dir: str | Path, run: DatasetRun) -> list[Path]:
     track, name = run.result.track, run.name
     paths = [out / f"{name}.tum", out / f"{name}.cov.csv", out / f"{name}.json"]
     write_tum(paths[0], track.t_s, track.p_nb_m, track.R_nb)
-    write_covariance(paths[1], track.t_s, track.P_p_m2)
+    write_covariance(paths[1], track.t_s, track.P_p_nb_m2)
     meta = {
         "variant": name,
         "frame": "nav NED, origin the first GPS fix" if run.result.nav_origin else "nav NED, origin the first pose",

@@ -233,7 +233,7 @@ class Ekf:
             self.count("baro_disabled")
             return
         if self._baro_ref is None:
-            self._baro_ref = BaroReference(height, -float(self._x.p_n[2]))
+            self._baro_ref = BaroReference(height, -float(self._x.p_nb[2]))
         self._add_event("baro", b.t_s, height)
 
     def process_relative_pose(self, rp: RelativePose) -> None:
@@ -330,7 +330,7 @@ class Ekf:
         )
         self._align = []
         if self._baro_align:
-            self._baro_ref = BaroReference(float(np.mean(self._baro_align)), -float(self._x.p_n[2]))
+            self._baro_ref = BaroReference(float(np.mean(self._baro_align)), -float(self._x.p_nb[2]))
 
     def _jump_confirms(self, t_s: float) -> bool:
         """True if the previous sample jumped too and this one follows it: a real IMU dropout."""

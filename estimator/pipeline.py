@@ -42,7 +42,7 @@ class _TrackLog:
     """Collects the newest state after every IMU sample."""
 
     # flat indices into P: its diagonal (order of IDX), then the position block row by row
-    _p = np.arange(IDX.p.start, IDX.p.stop)
+    _p = np.arange(IDX.p_nb.start, IDX.p_nb.stop)
     _P_TAKE = np.concatenate([np.arange(IDX.dim) * (IDX.dim + 1), (_p[:, None] * IDX.dim + _p).ravel()])
 
     def __init__(self) -> None:
@@ -66,7 +66,7 @@ class _TrackLog:
         v_n = np.einsum("nij,nj->ni", R, np.array([x.v_b for x in xs]))
         P = np.array(self.P)
         P_p = P[:, IDX.dim :].reshape(-1, 3, 3)
-        t, p = np.array([x.t_s for x in xs]), np.array([x.p_n for x in xs])
+        t, p = np.array([x.t_s for x in xs]), np.array([x.p_nb for x in xs])
         track = EstimateTrack(t, p, R, v_n, P_p, np.array([x.b_g for x in xs]), np.array([x.b_a for x in xs]))
         return track, P[:, : IDX.dim].copy()
 

@@ -44,10 +44,10 @@ class _NoiseIndex:
 W_IDX = _NoiseIndex()
 # the diagonal blocks of L: each state slot with the noise that drives it (Eq. 24, 25, 28)
 _DIAGONAL = (
-    (IDX.theta, W_IDX.n_g),
-    (IDX.v, W_IDX.n_a),
-    (IDX.bg, W_IDX.r_g),
-    (IDX.ba, W_IDX.r_a),
+    (IDX.theta_nb, W_IDX.n_g),
+    (IDX.v_b, W_IDX.n_a),
+    (IDX.b_g, W_IDX.r_g),
+    (IDX.b_a, W_IDX.r_a),
     (IDX.b_baro, W_IDX.baro),
     (IDX.s_vo, W_IDX.vo_scale),
 )
@@ -69,7 +69,7 @@ def _step(
     fx, fy, fz = (accel_b - x.b_a).tolist()
     R: Mat3 = tuple(x.R_nb.ravel().tolist())
     v: Vec3 = tuple(x.v_b.tolist())
-    px, py, pz = x.p_n.tolist()
+    px, py, pz = x.p_nb.tolist()
     gx, gy, gz = g_n.tolist()
     h = 0.5 * dt
     E_half = exp_rows(wx * h, wy * h, wz * h)
@@ -87,8 +87,8 @@ def _step(
         np.array(v_b_new),
         x.b_g,
         x.b_a,
-        x.p_l,
-        x.R_l,
+        x.p_nl,
+        x.R_nl,
         x.t_clone_s,
         w_arr,
         x.T_vo,
@@ -150,8 +150,8 @@ class ErrorJacobians:
         self._gps_rows = np.arange(IDX.b_gps.start, IDX.b_gps.stop)
         self._gps_cols = np.arange(W_IDX.gps.start, W_IDX.gps.stop)
         d = np.arange(3)
-        self._J_rows = np.concatenate([IDX.theta.start + d, IDX.v.start + d])
-        self._J_cols = np.concatenate([IDX.bg.start + d, IDX.ba.start + d])
+        self._J_rows = np.concatenate([IDX.theta_nb.start + d, IDX.v_b.start + d])
+        self._J_cols = np.concatenate([IDX.b_g.start + d, IDX.b_a.start + d])
         self._L_rows = np.concatenate([np.arange(slot.start, slot.stop) for slot, _ in _DIAGONAL])
         self._L_cols = np.concatenate([np.arange(w.start, w.stop) for _, w in _DIAGONAL])
         sigmas = (-sigma_g, -sigma_a, sigma_bg, sigma_ba, sigma_baro_rw, sigma_vo_scale_rw)  # in _DIAGONAL's order
@@ -162,19 +162,19 @@ class ErrorJacobians:
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
             return (rows.start + r) * (IDX.dim + n_w) + col0 + cols.start + c
 
-        # full blocks J[p, theta], J[p, v], J[theta, theta] (row-major), then the off-diagonal entries
-        # (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of the blocks J[v, bg], J[v, theta], J[v, v], L[v, n_g]
+        # full blocks J[p_nb, theta_nb], J[p_nb, v_b], J[theta_nb, theta_nb] (row-major), then the off-diagonal
+        # entries (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of J[v_b, b_g], J[v_b, theta_nb], J[v_b, v_b], L[v_b, n_g]
         full_r, full_c = np.repeat(d, 3), np.tile(d, 3)
         off_r, off_c = np.array([0, 0, 1, 1, 2, 2]), np.array([1, 2, 0, 2, 0, 1])
         self._idx = np.concatenate(
             [
-                flat(IDX.p, IDX.theta, full_r, full_c),
-                flat(IDX.p, IDX.v, full_r, full_c),
-                flat(IDX.theta, IDX.theta, full_r, full_c),
-                flat(IDX.v, IDX.bg, off_r, off_c),
-                flat(IDX.v, IDX.theta, off_r, off_c),
-                flat(IDX.v, IDX.v, off_r, off_c),
-                flat(IDX.v, W_IDX.n_g, off_r, off_c, IDX.dim),
+                flat(IDX.p_nb, IDX.theta_nb, full_r, full_c),
+                flat(IDX.p_nb, IDX.v_b, full_r, full_c),
+                flat(IDX.theta_nb, IDX.theta_nb, full_r, full_c),
+                flat(IDX.v_b, IDX.b_g, off_r, off_c),
+                flat(IDX.v_b, IDX.theta_nb, off_r, off_c),
+                flat(IDX.v_b, IDX.v_b, off_r, off_c),
+                flat(IDX.v_b, W_IDX.n_g, off_r, off_c, IDX.dim),
             ]
         )
 
@@ -204,19 +204,19 @@ class ErrorJacobians:
         gx, gy, gz = gx * dt, gy * dt, gz * dt
         wx, wy, wz = w[0] * dt, w[1] * dt, w[2] * dt
         r0, r1, r2, r3, r4, r5, r6, r7, r8 = R
-        c = -self._sigma_g * self._rdt / dt  # L[v, n_g] = -[v_b]x sigma_g sqrt(dt)
+        c = -self._sigma_g * self._rdt / dt  # L[v_b, n_g] = -[v_b]x sigma_g sqrt(dt)
         # fmt: off
         values = (
 
-            # J[p, theta] = -R [v_b]x dt
+            # J[p_nb, theta_nb] = -R [v_b]x dt
             r2 * vy - r1 * vz, r0 * vz - r2 * vx, r1 * vx - r0 * vy,
             r5 * vy - r4 * vz, r3 * vz - r5 * vx, r4 * vx - r3 * vy,
             r8 * vy - r7 * vz, r6 * vz - r8 * vx, r7 * vx - r6 * vy,
-            # J[p, v] = R dt
+            # J[p_nb, v_b] = R dt
             r0 * dt, r1 * dt, r2 * dt, r3 * dt, r4 * dt, r5 * dt, r6 * dt, r7 * dt, r8 * dt,
-            # J[theta, theta] = E^T = exp(-[w dt]x) ~= I - [w]x dt
+            # J[theta_nb, theta_nb] = E^T = exp(-[w dt]x) ~= I - [w]x dt
             E[0], E[3], E[6], E[1], E[4], E[7], E[2], E[5], E[8],
-            # J[v, bg] = -[v_b]x dt, J[v, theta] = [R^T g]x dt, J[v, v] = I - [w]x dt (off-diagonal entries)
+            # J[v_b, b_g] = -[v_b]x dt, J[v_b, theta_nb] = [R^T g]x dt, J[v_b, v_b] = I - [w]x dt (off-diagonals)
             vz, -vy, -vz, vx, vy, -vx, -gz, gy, gz, -gx, -gy, gx, wz, -wy, -wz, wx, wy, -wx,
             -vz * c, vy * c, vz * c, -vx * c, -vy * c, vx * c,
         )
@@ -226,7 +226,7 @@ class ErrorJacobians:
     def _fill_constant(self, dt: float) -> None:
         """The diagonal blocks that depend on dt only (written element-wise: this runs on every partial step)."""
         rdt = math.sqrt(dt)
-        self.J[self._J_rows, self._J_cols] = -dt  # J[theta, bg] = J[v, ba] = -I dt
+        self.J[self._J_rows, self._J_cols] = -dt  # J[theta_nb, b_g] = J[v_b, b_a] = -I dt
         self.L[self._L_rows, self._L_cols] = self._L_sig * rdt  # n_g, n_a, r_g, r_a blocks
         self._dt, self._rdt = dt, rdt
         if self._tau_gps == math.inf:  # the GPS-error state is off (or constant): J_b = I, L_b = 0 as allocated

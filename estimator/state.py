@@ -1,13 +1,17 @@
 """The EKF state: nominal values (``NavState``) and the named error-state layout of Eq. 19, 20 and 26.
 
-Error state (21, Eq. 26): ``(p, dtheta, v_b, dbg, dba, p_l, dtheta_l)``, plus three optional slots beyond the
-paper, each inert (zero covariance) unless switched on: the barometer bias ``b_baro`` (``baro.bias_state``),
+Names (the frame convention of ``measurements``): a pose quantity names both frames, ``p_nb`` the body
+(IMU) origin in nav (NED), ``R_nb`` body -> nav; a free vector names the frame it is expressed in, so
+``v_b`` is the body's velocity relative to nav expressed in body (``v_n = R_nb @ v_b``, Eq. 19). ``l`` is the
+cloned (delayed) body frame: ``p_nl``/``R_nl``. An ``IDX`` slot is named after the field it perturbs, a
+rotation ``R_ab`` by its error ``theta_ab``, without the unit suffix (``IDX.b_baro`` for ``b_baro_m``).
+
+Error state (21, Eq. 26): ``(p_nb, theta_nb, v_b, b_g, b_a, p_nl, theta_nl)``, plus three optional slots beyond
+the paper, each inert (zero covariance) unless switched on: the barometer bias ``b_baro`` (``baro.bias_state``),
 the north/east GPS position error ``b_gps`` (``gps.bias_state``, first-order Gauss-Markov) and the VO's
 translation scale error ``s_vo`` (``vo.scale_state``, a random walk: the VO measures (1 + s_vo) times the
-true translation).
-Position ``p`` is the body (IMU) origin in nav (NED), ``dtheta`` the body-frame rotation error with
-R = R_hat exp([dtheta]x) (Eq. 20), ``v_b`` the body-frame velocity (Eq. 19), ``dbg``/``dba`` the bias errors,
-``p_l``/``dtheta_l`` the cloned delayed pose. Slice through ``IDX`` only, never with raw indices.
+true translation). ``theta_nb`` is the body-frame rotation error, R_nb = R_nb_hat exp([theta_nb]x) (Eq. 20), and
+likewise ``theta_nl``; ``b_g``/``b_a`` are the bias errors. Slice through ``IDX`` only, never with raw indices.
 """
 
 from __future__ import annotations
@@ -24,19 +28,19 @@ class _Index:
     """Named slices of the error state: Eq. 26 (21) plus the optional baro-bias, GPS-error and VO-scale slots."""
 
     __slots__ = ()
-    p = slice(0, 3)
-    theta = slice(3, 6)
-    v = slice(6, 9)
-    bg = slice(9, 12)
-    ba = slice(12, 15)
-    p_l = slice(15, 18)
-    theta_l = slice(18, 21)
+    p_nb = slice(0, 3)
+    theta_nb = slice(3, 6)
+    v_b = slice(6, 9)
+    b_g = slice(9, 12)
+    b_a = slice(12, 15)
+    p_nl = slice(15, 18)
+    theta_nl = slice(18, 21)
     b_baro = slice(21, 22)  # optional barometer height bias (beyond the paper)
     b_gps = slice(22, 24)  # optional GPS position error, north/east (beyond the paper)
     s_vo = slice(24, 25)  # optional VO translation scale error (beyond the paper)
     core = slice(0, 15)  # S of Eq. 19
-    clone = slice(15, 21)  # (p_l, dtheta_l)
-    pose = np.r_[0:6]  # (p, dtheta): the block that is cloned
+    clone = slice(15, 21)  # (p_nl, theta_nl)
+    pose = np.r_[0:6]  # (p_nb, theta_nb): the block that is cloned
     dim = 25
     core_dim = 15
 
@@ -57,7 +61,7 @@ _ZERO_NE_M = _read_only(np.zeros(2))
 class NavPose(NamedTuple):
     """A body pose in nav: position (3,) m and attitude (3, 3) body -> nav (the pseudo-absolute VO chain)."""
 
-    p_n: np.ndarray
+    p_nb: np.ndarray
     R_nb: np.ndarray
 
 
@@ -73,13 +77,13 @@ class NavState(NamedTuple):
     """Nominal state at ``t_s`` (arrays are never modified in place: a new NavState per step)."""
 
     t_s: float
-    p_n: np.ndarray  # (3,) IMU position in nav, m
+    p_nb: np.ndarray  # (3,) body (IMU) origin in nav, m
     R_nb: np.ndarray  # (3, 3) body -> nav
-    v_b: np.ndarray  # (3,) velocity in body, m/s
+    v_b: np.ndarray  # (3,) velocity of the body in nav, expressed in body, m/s
     b_g: np.ndarray  # (3,) gyro bias estimate, rad/s
     b_a: np.ndarray  # (3,) accelerometer bias estimate, m/s^2
-    p_l: np.ndarray  # (3,) cloned position
-    R_l: np.ndarray  # (3, 3) cloned attitude
+    p_nl: np.ndarray  # (3,) cloned body origin in nav, m
+    R_nl: np.ndarray  # (3, 3) cloned body -> nav
     t_clone_s: float  # time of the clone
     omega_b: np.ndarray  # (3,) bias-corrected angular rate of the last IMU sample, rad/s
     T_vo: NavPose | None = None  # body pose of the pseudo-absolute VO chain (vo.mode pseudo_absolute)
@@ -98,15 +102,15 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
     d = dx.tolist()
     return NavState(
         x.t_s,
-        x.p_n + dx[IDX.p],
-        x.R_nb @ exp_so3(*d[IDX.theta]),
-        x.v_b + dx[IDX.v],
-        x.b_g + dx[IDX.bg],
-        x.b_a + dx[IDX.ba],
-        x.p_l + dx[IDX.p_l],
-        x.R_l @ exp_so3(*d[IDX.theta_l]),
+        x.p_nb + dx[IDX.p_nb],
+        x.R_nb @ exp_so3(*d[IDX.theta_nb]),
+        x.v_b + dx[IDX.v_b],
+        x.b_g + dx[IDX.b_g],
+        x.b_a + dx[IDX.b_a],
+        x.p_nl + dx[IDX.p_nl],
+        x.R_nl @ exp_so3(*d[IDX.theta_nl]),
         x.t_clone_s,
-        x.omega_b - dx[IDX.bg],  # the last rate, re-corrected with the new gyro bias
+        x.omega_b - dx[IDX.b_g],  # the last rate, re-corrected with the new gyro bias
         x.T_vo,
         x.gps,
         x.b_baro_m + d[IDX.b_baro.start],
@@ -118,13 +122,13 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
 def local(x: NavState, y: NavState) -> np.ndarray:
     """y [-] x, the inverse of :func:`retract` (used by the numerical-Jacobian tests)."""
     dx = np.empty(IDX.dim)
-    dx[IDX.p] = y.p_n - x.p_n
-    dx[IDX.theta] = so3.log(x.R_nb.T @ y.R_nb)
-    dx[IDX.v] = y.v_b - x.v_b
-    dx[IDX.bg] = y.b_g - x.b_g
-    dx[IDX.ba] = y.b_a - x.b_a
-    dx[IDX.p_l] = y.p_l - x.p_l
-    dx[IDX.theta_l] = so3.log(x.R_l.T @ y.R_l)
+    dx[IDX.p_nb] = y.p_nb - x.p_nb
+    dx[IDX.theta_nb] = so3.log(x.R_nb.T @ y.R_nb)
+    dx[IDX.v_b] = y.v_b - x.v_b
+    dx[IDX.b_g] = y.b_g - x.b_g
+    dx[IDX.b_a] = y.b_a - x.b_a
+    dx[IDX.p_nl] = y.p_nl - x.p_nl
+    dx[IDX.theta_nl] = so3.log(x.R_nl.T @ y.R_nl)
     dx[IDX.b_baro] = y.b_baro_m - x.b_baro_m
     dx[IDX.b_gps] = y.b_gps_m - x.b_gps_m
     dx[IDX.s_vo] = y.s_vo - x.s_vo

@@ -106,11 +106,11 @@ class StateHelper:
         return x_new, self.ensure_spd(P_new), UpdateRecord(m.sensor, m.t_s, True, "ok", r, S, nis, m.gate)
 
     def clone(self, x: NavState, P: np.ndarray) -> tuple[NavState, np.ndarray]:
-        """Stochastic cloning (Sec. 4.3): (p_l, theta_l) := (p, theta), covariance blocks copied."""
+        """Stochastic cloning (Sec. 4.3): (p_nl, theta_nl) := (p_nb, theta_nb), covariance blocks copied."""
         P_new = P.copy()
         P_new[IDX.clone, :] = P_new[IDX.pose, :]
         P_new[:, IDX.clone] = P_new[:, IDX.pose]
-        return x._replace(p_l=x.p_n.copy(), R_l=x.R_nb.copy(), t_clone_s=x.t_s), P_new
+        return x._replace(p_nl=x.p_nb.copy(), R_nl=x.R_nb.copy(), t_clone_s=x.t_s), P_new
 
     def reset(
         self, x_new: NavState, P: np.ndarray, U: np.ndarray, cov: np.ndarray, G: np.ndarray | None = None

@@ -117,7 +117,7 @@ def _euler_R(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray
 
 
 def kinematics(t: np.ndarray, cfg: SyntheticConfig) -> dict[str, np.ndarray]:
-    """Exact IMU-frame kinematics at times ``t``: p_n, v_n, a_n, R_nb, omega_b, f_b (g_n = +g down)."""
+    """Exact IMU-frame kinematics at times ``t``: p_nb, v_n, a_n, R_nb, omega_b, f_b (g_n = +g down)."""
     tau, w, dw = _warp(t, cfg.rest_s, cfg.ramp_s)
     pos, vel, acc = [], [], []
     for axis in "ned":

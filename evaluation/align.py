@@ -21,12 +21,12 @@ Alignment = Literal["none", "se3", "origin"]
 
 @dataclass(frozen=True, slots=True)
 class Associated:
-    """Estimate and interpolated truth at common times, nav frame; ``P_p_m2`` is the estimate's covariance."""
+    """Estimate and interpolated truth at common times, nav frame; ``P_p_nb_m2`` is the estimate's covariance."""
 
     t_s: np.ndarray  # (N,)
     p_est_m: np.ndarray  # (N, 3)
     R_est: np.ndarray  # (N, 3, 3)
-    P_p_m2: np.ndarray  # (N, 3, 3)
+    P_p_nb_m2: np.ndarray  # (N, 3, 3)
     p_gt_m: np.ndarray  # (N, 3)
     R_gt: np.ndarray  # (N, 3, 3)
 
@@ -67,7 +67,7 @@ def associate(est: EstimateTrack, gt: NavTrack, max_gap_s: float = 0.05) -> Asso
         t_s=t[keep],
         p_est_m=np.asarray(est.p_nb_m)[keep],
         R_est=np.asarray(est.R_nb)[keep],
-        P_p_m2=np.asarray(est.P_p_m2)[keep],
+        P_p_nb_m2=np.asarray(est.P_p_nb_m2)[keep],
         p_gt_m=p_gt,
         R_gt=R_gt,
     )
@@ -108,7 +108,7 @@ def align(a: Associated, mode: Alignment) -> Associated:
         t_s=a.t_s,
         p_est_m=a.p_est_m @ R.T + t,
         R_est=np.einsum("ij,njk->nik", R, a.R_est),
-        P_p_m2=np.einsum("ij,njk,lk->nil", R, a.P_p_m2, R),
+        P_p_nb_m2=np.einsum("ij,njk,lk->nil", R, a.P_p_nb_m2, R),
         p_gt_m=a.p_gt_m,
         R_gt=a.R_gt,
     )

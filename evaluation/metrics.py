@@ -120,9 +120,9 @@ def rpe_drift(a: Associated, lengths_m: Iterable[float], rel_tol: float = 0.1) -
     return out
 
 
-def nees_position(err_m: np.ndarray, P_p_m2: np.ndarray) -> np.ndarray:
+def nees_position(err_m: np.ndarray, P_p_nb_m2: np.ndarray) -> np.ndarray:
     """Position NEES e^T P^-1 e per sample (chi^2(3) for a consistent filter)."""
-    return np.einsum("ni,ni->n", err_m, np.linalg.solve(P_p_m2, err_m[..., None])[..., 0])
+    return np.einsum("ni,ni->n", err_m, np.linalg.solve(P_p_nb_m2, err_m[..., None])[..., 0])
 
 
 def effective_sample_size(x: np.ndarray, c: float = 5.0) -> float:
@@ -148,9 +148,9 @@ def nees_band_95(n_eff: float, dof: int = 3) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
-def within_3sigma(err_m: np.ndarray, P_p_m2: np.ndarray) -> dict[str, float]:
+def within_3sigma(err_m: np.ndarray, P_p_nb_m2: np.ndarray) -> dict[str, float]:
     """Fraction of samples with |e_k| <= 3 sqrt(P_kk), per nav axis."""
-    sigma = np.sqrt(np.diagonal(P_p_m2, axis1=1, axis2=2))
+    sigma = np.sqrt(np.diagonal(P_p_nb_m2, axis1=1, axis2=2))
     frac = np.mean(np.abs(err_m) <= 3.0 * sigma, axis=0)
     return {k: float(v) for k, v in zip(AXES, frac, strict=True)}
 
@@ -198,7 +198,7 @@ def window_metrics(
     if w.t_s.size == 0:
         raise ValueError(f"window [{t0}, {t1}] s holds no estimate sample associated with ground truth")
     err = w.p_est_m - w.p_gt_m
-    has_cov = bool(np.all(np.isfinite(w.P_p_m2)) and np.all(np.linalg.eigvalsh(w.P_p_m2)[:, 0] > 0.0))
+    has_cov = bool(np.all(np.isfinite(w.P_p_nb_m2)) and np.all(np.linalg.eigvalsh(w.P_p_nb_m2)[:, 0] > 0.0))
     if segment_lengths_m is None:
         segment_lengths_m = segment_lengths(float(accumulated_distance(w.p_gt_m)[-1]), segment_fractions)
     segments = rpe_drift(w, segment_lengths_m)
@@ -219,11 +219,11 @@ def window_metrics(
         "nees_band_95": None,
     }
     if has_cov:
-        nees = nees_position(err, w.P_p_m2)
+        nees = nees_position(err, w.P_p_nb_m2)
         n_eff = effective_sample_size(nees)
         out.update(
             nees_pos_mean=float(np.mean(nees)),
-            within_3sigma=within_3sigma(err, w.P_p_m2),
+            within_3sigma=within_3sigma(err, w.P_p_nb_m2),
             nees_n_eff=n_eff,
             nees_band_95=list(nees_band_95(n_eff)),
         )

@@ -172,7 +172,7 @@ def write_plots(
     for name, est in estimates.items():
         a = align(associate(est, gt), alignments.get(name, "none"))
         tracks[name] = NavTrack(a.t_s, a.p_est_m, a.R_est)
-        var = np.diagonal(a.P_p_m2, axis1=1, axis2=2)
+        var = np.diagonal(a.P_p_nb_m2, axis1=1, axis2=2)
         sigma = np.sqrt(var) if np.all(var > 0) else None
         written.append(plot_errors(out_dir / f"error_{name}.png", name, a.t_s, a.p_est_m - a.p_gt_m, sigma, windows))
     written.append(plot_paths(out_dir / "paths_ne.png", gt, tracks, windows))

@@ -76,7 +76,7 @@ def read_estimate_file(path: str | Path, fmt: str = "tum", covariance: str | Pat
         if t_cov.shape != t.shape or np.max(np.abs(t_cov - t), initial=0.0) > 1e-6:
             raise ScoreInputError(f"{cov_path}: timestamps do not match {path.name}")
     v = np.gradient(p, t, axis=0) if t.size >= 2 else np.zeros_like(p)
-    return EstimateTrack(t_s=t, p_nb_m=p, R_nb=R, v_n_m_s=v, P_p_m2=P)
+    return EstimateTrack(t_s=t, p_nb_m=p, R_nb=R, v_n_m_s=v, P_p_nb_m2=P)
 
 
 def _read_euroc_poses(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -74,7 +74,7 @@ def estimate_from_truth(
     P = np.zeros((idx.size, 3, 3))
     P[:, [0, 1, 2], [0, 1, 2]] = (sigma / overconfidence) ** 2
     return EstimateTrack(
-        t_s=gt.t_s[idx], p_nb_m=gt.p_nb_m[idx] + err, R_nb=gt.R_nb[idx], v_n_m_s=gt.v_n_m_s[idx], P_p_m2=P
+        t_s=gt.t_s[idx], p_nb_m=gt.p_nb_m[idx] + err, R_nb=gt.R_nb[idx], v_n_m_s=gt.v_n_m_s[idx], P_p_nb_m2=P
     )
 
 

@@ -40,7 +40,7 @@ def write_estimate(run_dir: str | Path, variant: str, est: EstimateTrack) -> tup
     run_dir = Path(run_dir)
     tum, cov = run_dir / f"{variant}.tum", run_dir / f"{variant}.cov.csv"
     write_tum(tum, est.t_s, est.p_nb_m, est.R_nb)
-    write_covariance(cov, est.t_s, est.P_p_m2)
+    write_covariance(cov, est.t_s, est.P_p_nb_m2)
     return tum, cov
 
 
@@ -55,7 +55,7 @@ def read_estimate(run_dir: str | Path, variant: str) -> EstimateTrack:
             raise TrajectoryFileError(f"{cov_path}: timestamps do not match {variant}.tum")
     else:
         P = np.zeros((track.t_s.size, 3, 3))
-    return EstimateTrack(t_s=track.t_s, p_nb_m=track.p_nb_m, R_nb=track.R_nb, v_n_m_s=track.v_n_m_s, P_p_m2=P)
+    return EstimateTrack(t_s=track.t_s, p_nb_m=track.p_nb_m, R_nb=track.R_nb, v_n_m_s=track.v_n_m_s, P_p_nb_m2=P)
 
 
 def write_ground_truth(run_dir: str | Path, gt_nav: NavTrack) -> Path:

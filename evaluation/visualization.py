@@ -129,7 +129,7 @@ def write_rrd(
         a = align(associate(est, gt), alignments.get(name, "none"))
         _log_track(rec, f"nav/{name}", a.t_s, a.p_est_m, a.R_est)
         err = a.p_est_m - a.p_gt_m
-        sigma3 = 3.0 * np.sqrt(np.clip(np.diagonal(a.P_p_m2, axis1=1, axis2=2), 0.0, None))
+        sigma3 = 3.0 * np.sqrt(np.clip(np.diagonal(a.P_p_nb_m2, axis1=1, axis2=2), 0.0, None))
         for k, axis in enumerate(AXES):
             _log_series(rec, f"errors/{name}/{axis}", a.t_s, err[:, k])
             _log_series(rec, f"sigma3/{name}/{axis}", a.t_s, sigma3[:, k])

@@ -141,6 +141,6 @@ class EstimateTrack:
     p_nb_m: np.ndarray  # (N, 3)
     R_nb: np.ndarray  # (N, 3, 3)
     v_n_m_s: np.ndarray  # (N, 3)
-    P_p_m2: np.ndarray  # (N, 3, 3) position covariance
+    P_p_nb_m2: np.ndarray  # (N, 3, 3) covariance of p_nb_m, m^2
     b_g_rad_s: np.ndarray | None = None  # (N, 3)
     b_a_m_s2: np.ndarray | None = None  # (N, 3)

@@ -40,16 +40,16 @@ def read_tum_poses(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return data[:, 0], data[:, 1:4], R_from_quat_xyzw(data[:, 4:8]).reshape(-1, 3, 3)
 
 
-def write_covariance(path: str | Path, t_s: np.ndarray, P_p_m2: np.ndarray) -> None:
+def write_covariance(path: str | Path, t_s: np.ndarray, P_p_nb_m2: np.ndarray) -> None:
     """Write the (N, 3, 3) position covariance as its upper triangle per line."""
-    data = np.column_stack([t_s, np.asarray(P_p_m2)[:, _UPPER[0], _UPPER[1]]])
+    data = np.column_stack([t_s, np.asarray(P_p_nb_m2)[:, _UPPER[0], _UPPER[1]]])
     with atomic_open(path, "w") as f:
         f.write(_COV_HEADER + "\n")
         np.savetxt(f, data, fmt=_COV_FMT)
 
 
 def read_covariance(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
-    """Read a covariance side file: (t_s (N,), P_p_m2 (N, 3, 3))."""
+    """Read a covariance side file: (t_s (N,), P_p_nb_m2 (N, 3, 3))."""
     data = _load_table(path, 7, delimiter=",")
     P = np.zeros((data.shape[0], 3, 3))
     P[:, _UPPER[0], _UPPER[1]] = data[:, 1:]

@@ -33,9 +33,9 @@ def baro_model(x: NavState, height_m: float, ref: BaroReference, sigma_m: float,
     """Residual z - (-p_d + b_baro) and H = (0 0 -1 0 ... 0 1) of Eq. 42 (the last entry: the bias slot)."""
     z = height_m - ref.height_ref_m + ref.z_ref_m
     H = np.zeros((1, IDX.dim))
-    H[0, IDX.p.start + _D] = -1.0
+    H[0, IDX.p_nb.start + _D] = -1.0
     H[0, IDX.b_baro.start] = 1.0
-    r = np.array([z + x.p_n[_D] - x.b_baro_m])
+    r = np.array([z + x.p_nb[_D] - x.b_baro_m])
     return MeasurementModel("baro", t_s, r, H, np.array([[sigma_m * sigma_m]]), gate)
 
 

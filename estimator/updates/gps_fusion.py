@@ -29,8 +29,8 @@ class GpsObservation(NamedTuple):
     """A fix turned into nav-frame antenna position/velocity with its 1-sigmas (built once, on arrival)."""
 
     t_s: float
-    p_ant_n: np.ndarray  # (3,) antenna in nav, m
-    v_n: np.ndarray  # (3,) m/s
+    p_ng: np.ndarray  # (3,) GPS antenna (g, as in t_bg) in nav, m
+    v_n: np.ndarray  # (3,) antenna velocity, nav, m/s
     sigma_p_m: float  # per horizontal axis
     sigma_v_m_s: float  # per horizontal axis
     trusted: bool  # good enough to count towards the recovery reset (gps_control decides)
@@ -47,7 +47,7 @@ def antenna_observation(
 def predict_antenna(x: NavState, t_bg_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 39 (+ b): measured antenna position p + R t_bg + (b_n, b_e, 0) and velocity R (v_b + w x t_bg) in nav."""
     R = x.R_nb
-    z_p = x.p_n + R @ t_bg_m
+    z_p = x.p_nb + R @ t_bg_m
     z_p[_NE] += x.b_gps_m
     return z_p, R @ _antenna_velocity_b(x, t_bg_m)
 
@@ -61,13 +61,13 @@ def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float)
     R = x.R_nb
     z_p, z_v = predict_antenna(x, t_bg_m)
     H = np.zeros((4, IDX.dim))
-    H[0:2, IDX.p] = np.eye(3)[_NE]
+    H[0:2, IDX.p_nb] = np.eye(3)[_NE]
     H[0:2, IDX.b_gps] = np.eye(2)
-    H[0:2, IDX.theta] = -(R @ skew(t_bg_m))[_NE]
-    H[2:4, IDX.theta] = -(R @ skew(_antenna_velocity_b(x, t_bg_m)))[_NE]
-    H[2:4, IDX.v] = R[_NE]
-    H[2:4, IDX.bg] = (R @ skew(t_bg_m))[_NE]
-    r = np.concatenate([obs.p_ant_n[_NE] - z_p[_NE], obs.v_n[_NE] - z_v[_NE]])
+    H[0:2, IDX.theta_nb] = -(R @ skew(t_bg_m))[_NE]
+    H[2:4, IDX.theta_nb] = -(R @ skew(_antenna_velocity_b(x, t_bg_m)))[_NE]
+    H[2:4, IDX.v_b] = R[_NE]
+    H[2:4, IDX.b_g] = (R @ skew(t_bg_m))[_NE]
+    r = np.concatenate([obs.p_ng[_NE] - z_p[_NE], obs.v_n[_NE] - z_v[_NE]])
     Rm = np.diag([obs.sigma_p_m**2] * 2 + [obs.sigma_v_m_s**2] * 2)
     return MeasurementModel("gps", obs.t_s, r, H, Rm, gate)
 
@@ -91,15 +91,15 @@ def reset_to_gps(
     """
     R = x.R_nb
     z_p, z_v = predict_antenna(x, t_bg_m)
-    p_new = x.p_n.copy()
-    p_new[_NE] += obs.p_ant_n[_NE] - z_p[_NE]
+    p_new = x.p_nb.copy()
+    p_new[_NE] += obs.p_ng[_NE] - z_p[_NE]
     v_n = R @ x.v_b
     v_n[_NE] += obs.v_n[_NE] - z_v[_NE]
     U = np.zeros((IDX.dim, 4))
-    U[IDX.p, 0:2] = np.eye(3)[:, _NE]
-    U[IDX.v, 2:4] = R.T[:, _NE]
+    U[IDX.p_nb, 0:2] = np.eye(3)[:, _NE]
+    U[IDX.v_b, 2:4] = R.T[:, _NE]
     cov = np.diag([obs.sigma_p_m**2] * 2 + [obs.sigma_v_m_s**2] * 2)
     G = np.zeros((4, IDX.dim))
     G[0:2, IDX.b_gps] = -np.eye(2)
-    x_reset, P_reset = helper.reset(x._replace(p_n=p_new, v_b=R.T @ v_n), P, U, cov, G)
+    x_reset, P_reset = helper.reset(x._replace(p_nb=p_new, v_b=R.T @ v_n), P, U, cov, G)
     return helper.clone(x_reset, P_reset)

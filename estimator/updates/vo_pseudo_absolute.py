@@ -20,7 +20,7 @@ def chain_pose(
     x: NavState, R_b0b1: np.ndarray, p_b0b1: np.ndarray, cov_b: np.ndarray
 ) -> tuple[tuple[np.ndarray, np.ndarray], np.ndarray]:
     """T_vo(t1) = T_vo(t0) * T_b0b1 (T_vo(t0) := clone pose at the first frame); nav-frame covariance."""
-    p0, R0 = x.T_vo if x.T_vo is not None else (x.p_l, x.R_l)
+    p0, R0 = x.T_vo if x.T_vo is not None else (x.p_nl, x.R_nl)
     A = np.eye(6)
     A[0:3, 0:3] = R0  # translation noise from the b0 frame into nav; rotation noise stays right-multiplied
     return (p0 + R0 @ p_b0b1, R0 @ R_b0b1), A @ cov_b @ A.T
@@ -32,9 +32,9 @@ def vo_pseudo_absolute_model(
     """Absolute pose residual and Jacobian (position rows, rotation rows)."""
     r_theta = log_vec(x.R_nb.T @ R_vo)
     H = np.zeros((6, IDX.dim))
-    H[0:3, IDX.p] = np.eye(3)
-    H[3:6, IDX.theta] = right_jacobian_inv(-r_theta)
-    return MeasurementModel("vo", t_s, np.concatenate([p_vo - x.p_n, r_theta]), H, cov_n, gate)
+    H[0:3, IDX.p_nb] = np.eye(3)
+    H[3:6, IDX.theta_nb] = right_jacobian_inv(-r_theta)
+    return MeasurementModel("vo", t_s, np.concatenate([p_vo - x.p_nb, r_theta]), H, cov_n, gate)
 
 
 def update_vo_pseudo_absolute(

@@ -1,15 +1,15 @@
 """VO relative-pose update through the clone (Eq. 31-35, Joseph form by the StateHelper, Eq. 38).
 
-Model (Eq. 31), body frame: dp = R_l^T (p - p_l), dR = R_l^T R. The measurement is the camera-frame
+Model (Eq. 31), body frame: dp = R_nl^T (p_nb - p_nl), dR = R_nl^T R_nb. The measurement is the camera-frame
 relative pose turned into the body frame with T_bc (Eq. 36, ``frames.conjugate``), with its rotation
 noise right-multiplied: dR_vo = dR exp([n]x).
 
 Deviations from Eq. 33-35 (DESIGN.md §5, checked by the numerical-Jacobian tests):
 - Rotation residual r = log(dR_hat^T dR_vo) (Eq. 35, the right-hand form that matches the noise model).
-  Its exact Jacobian is J_r(-r)^-1 [I (dtheta), -dR_hat^T (dtheta_l)]; Eq. 33's (R_l^T R_hat, -I) is the
+  Its exact Jacobian is J_r(-r)^-1 [I (theta_nb), -dR_hat^T (theta_nl)]; Eq. 33's (R_nl^T R_nb_hat, -I) is the
   same residual expressed in the clone frame at r = 0.
 - Eq. 34's ``0_{3x12}`` / ``-I_{3x6}`` are read against the state order of Eq. 26: the translation row is
-  (R_l^T, 0, 0, 0, 0, -R_l^T, [R_l^T (p - p_l)]x) (Eq. 32).
+  (R_nl^T, 0, 0, 0, 0, -R_nl^T, [R_nl^T (p_nb - p_nl)]x) (Eq. 32).
 - Beyond the paper, with the optional VO-scale state s (``vo.scale_state``) the measured translation is
   (1 + s) dp: the translation rows are scaled by (1 + s) and gain dp in the s column (s = 0 and inert when
   the state is off, which gives Eq. 32-34 exactly).
@@ -26,8 +26,8 @@ from measurements import UpdateRecord, so3
 
 
 def predict_relative(x: NavState) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 31 at the estimate: (dR = R_l^T R, dp = R_l^T (p - p_l)) from the clone to the current pose."""
-    return x.R_l.T @ x.R_nb, x.R_l.T @ (x.p_n - x.p_l)
+    """Eq. 31 at the estimate: (dR = R_nl^T R_nb, dp = R_nl^T (p_nb - p_nl)) from the clone to the current pose."""
+    return x.R_nl.T @ x.R_nb, x.R_nl.T @ (x.p_nb - x.p_nl)
 
 
 def predicted_measurement(x: NavState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -45,13 +45,13 @@ def _measured_translation(x: NavState, dp: np.ndarray) -> np.ndarray:
 def _jacobian(x: NavState, dR: np.ndarray, dp: np.ndarray, r_theta: np.ndarray) -> np.ndarray:
     H = np.zeros((6, IDX.dim))
     k = 1.0 + x.s_vo
-    H[0:3, IDX.p] = k * x.R_l.T
-    H[0:3, IDX.p_l] = -k * x.R_l.T
-    H[0:3, IDX.theta_l] = k * so3.skew(dp)
+    H[0:3, IDX.p_nb] = k * x.R_nl.T
+    H[0:3, IDX.p_nl] = -k * x.R_nl.T
+    H[0:3, IDX.theta_nl] = k * so3.skew(dp)
     H[0:3, IDX.s_vo.start] = dp
     Jinv = right_jacobian_inv(-r_theta)
-    H[3:6, IDX.theta] = Jinv
-    H[3:6, IDX.theta_l] = -Jinv @ dR.T
+    H[3:6, IDX.theta_nb] = Jinv
+    H[3:6, IDX.theta_nl] = -Jinv @ dR.T
     return H
 
 

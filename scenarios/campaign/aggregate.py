@@ -127,7 +127,7 @@ def monte_carlo_nees(
     grid = None
     for _, run_dir in sorted(run_dirs.items()):
         est, gt = read_estimate(run_dir, variant), read_tum(Path(run_dir) / f"{GROUND_TRUTH_NAME}.tum")
-        if not np.any(est.P_p_m2):
+        if not np.any(est.P_p_nb_m2):
             return None
         if grid is None:
             t0, t1 = max(est.t_s[0], gt.t_s[0]), min(est.t_s[-1], gt.t_s[-1])
@@ -135,7 +135,7 @@ def monte_carlo_nees(
         err = np.column_stack(
             [np.interp(grid, est.t_s, est.p_nb_m[:, i]) - np.interp(grid, gt.t_s, gt.p_nb_m[:, i]) for i in range(3)]
         )
-        P = np.stack([np.interp(grid, est.t_s, est.P_p_m2[:, i, j]) for i in range(3) for j in range(3)], -1)
+        P = np.stack([np.interp(grid, est.t_s, est.P_p_nb_m2[:, i, j]) for i in range(3) for j in range(3)], -1)
         P = P.reshape(-1, 3, 3)
         nees_rows.append(np.einsum("ni,ni->n", err, np.linalg.solve(P, err[..., None])[..., 0]))
     if grid is None:

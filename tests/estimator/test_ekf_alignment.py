@@ -28,13 +28,13 @@ def test_initial_covariance_eq30_and_lever_arm() -> None:
     cfg = matching_config(SyntheticConfig())
     t_bg = np.array([0.1, 0.0, -0.2])
     x, P = initial_state(1.0, np.zeros(3), np.array([0.0, 0.0, -9.81]), t_bg, 2.0, cfg.init)
-    np.testing.assert_allclose(x.p_n + x.R_nb @ t_bg, 0.0, atol=1e-12)  # the antenna is at the nav origin
-    np.testing.assert_array_equal(P[IDX.p_l, IDX.p_l], P[IDX.p, IDX.p])
-    np.testing.assert_array_equal(P[IDX.p, IDX.p_l], P[IDX.p, IDX.p])
-    np.testing.assert_array_equal(P[IDX.theta_l, IDX.theta], P[IDX.theta, IDX.theta])
+    np.testing.assert_allclose(x.p_nb + x.R_nb @ t_bg, 0.0, atol=1e-12)  # the antenna is at the nav origin
+    np.testing.assert_array_equal(P[IDX.p_nl, IDX.p_nl], P[IDX.p_nb, IDX.p_nb])
+    np.testing.assert_array_equal(P[IDX.p_nb, IDX.p_nl], P[IDX.p_nb, IDX.p_nb])
+    np.testing.assert_array_equal(P[IDX.theta_nl, IDX.theta_nb], P[IDX.theta_nb, IDX.theta_nb])
     assert math.isclose(P[0, 0], 4.0) and math.isclose(P[2, 2], cfg.init.sigma_p_m**2)
     # heading sigma in nav is mapped into the body-frame error of Eq. 20 (Remark 1)
-    P_th_n = x.R_nb @ P[IDX.theta, IDX.theta] @ x.R_nb.T
+    P_th_n = x.R_nb @ P[IDX.theta_nb, IDX.theta_nb] @ x.R_nb.T
     assert math.isclose(math.sqrt(P_th_n[2, 2]), math.radians(cfg.init.sigma_yaw_deg), rel_tol=1e-9)
     assert np.linalg.eigvalsh(P).min() > -1e-12
 

@@ -19,7 +19,7 @@ def _z_within_3_sigma(bias_state: bool) -> tuple[float, np.ndarray]:
     baro = {"bias_state": bias_state, "bias_random_walk_m_sqrt_s": 0.1, "bias_sigma_m": 0.1}
     result = run_estimator(flight.records, load(EkfConfig, merge(to_dict(matching_config(sc)), {"baro": baro})))
     err = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)
-    sigma_z = np.sqrt(result.track.P_p_m2[:, 2, 2])
+    sigma_z = np.sqrt(result.track.P_p_nb_m2[:, 2, 2])
     return float(np.mean(np.abs(err[:, 2]) <= 3.0 * sigma_z)), result.P_diag[:, IDX.b_baro.start]
 
 

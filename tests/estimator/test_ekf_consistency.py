@@ -53,7 +53,7 @@ def test_monte_carlo_nees_with_ideal_vo_is_inside_95_band() -> None:
         sc = SyntheticConfig(duration_s=15.0, seed=seed, gps_outage_s=(0.5, 1e9))  # one fix: the nav origin
         result, err = _run(sc, _config_with_drawn_heading_error(sc, seed))
         sample = slice(None, None, 20)  # 10 Hz
-        P = result.track.P_p_m2[sample]
+        P = result.track.P_p_nb_m2[sample]
         e = err[sample]
         nees_runs.append(np.einsum("ni,nij,nj->n", e, np.linalg.inv(P), e))
     n = min(len(r) for r in nees_runs)
@@ -78,7 +78,7 @@ def test_position_error_within_3_sigma_with_gps(baro_bias_state: bool) -> None:
         sc = SyntheticConfig(duration_s=15.0, seed=seed)
         baro = {"bias_state": baro_bias_state, "bias_random_walk_m_sqrt_s": 0.0, "bias_sigma_m": 0.1}
         result, err = _run(sc, load(EkfConfig, merge(to_dict(matching_config(sc)), {"baro": baro})))
-        sigma = np.sqrt(np.einsum("nii->ni", result.track.P_p_m2))
+        sigma = np.sqrt(np.einsum("nii->ni", result.track.P_p_nb_m2))
         inside.append(np.abs(err) <= 3.0 * sigma)
     frac = np.concatenate(inside).mean(axis=0)
     print("within 3 sigma", frac)
@@ -90,8 +90,8 @@ def _vo_step(helper: StateHelper, x, P, n_steps: int, rng: np.random.Generator):
     gyro, accel = np.array([0.05, -0.02, 0.1]), np.array([0.3, 0.1, -9.81])
     for _ in range(n_steps):
         x, P = helper.propagate(x, P, gyro, accel, 0.005)
-    R_rel = x.R_l.T @ x.R_nb @ so3.exp(rng.normal(0, 1e-3, 3))
-    p_rel = x.R_l.T @ (x.p_n - x.p_l) + rng.normal(0, 0.01, 3)
+    R_rel = x.R_nl.T @ x.R_nb @ so3.exp(rng.normal(0, 1e-3, 3))
+    p_rel = x.R_nl.T @ (x.p_nb - x.p_nl) + rng.normal(0, 0.01, 3)
     return x, P, R_rel, p_rel
 
 
@@ -112,7 +112,7 @@ def test_remark2_vo_update_bounds(mode: str) -> None:
         P_prop = P.copy()  # P(k+1|k)
         x, P, rec = update(helper, x, P, R_rel, p_rel, cov, x.t_s, 1e9)
         assert rec.accepted
-        pos = IDX.p
+        pos = IDX.p_nb
         assert np.trace(P[pos, pos]) < np.trace(P_prop[pos, pos])  # property (1)
         grew = np.linalg.eigvalsh(P[pos, pos] - P_prev[pos, pos]).min() >= -1e-12
         if mode == "relative":

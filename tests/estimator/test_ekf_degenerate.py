@@ -109,8 +109,8 @@ def test_degenerate_inputs_are_rejected_counted_and_survived() -> None:
     assert result.track.t_s[-1] == flight.t_s[-1]
     assert np.all(np.diff(result.track.t_s) > 0)  # rejected samples add no output rows
     assert np.abs(err[-200:]).max() < 1.0
-    assert np.all(np.isfinite(result.track.p_nb_m)) and np.all(result.P_diag[:, : IDX.theta_l.stop] > 0)
-    for P in result.track.P_p_m2[::100]:
+    assert np.all(np.isfinite(result.track.p_nb_m)) and np.all(result.P_diag[:, : IDX.theta_nl.stop] > 0)
+    for P in result.track.P_p_nb_m2[::100]:
         np.testing.assert_allclose(P, P.T, atol=1e-12)
         assert np.linalg.eigvalsh(P).min() > 0
 

@@ -41,7 +41,7 @@ def test_delayed_path_equals_in_order_fusion() -> None:
     assert late.counters["reintegrated_steps"] > 1000  # the delayed path really ran
     assert in_order.counters.get("reintegrated_steps", 0) < late.counters["reintegrated_steps"] / 10
     xa, xb = late.state, in_order.state
-    np.testing.assert_allclose(xa.p_n, xb.p_n, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(xa.p_nb, xb.p_nb, rtol=0, atol=1e-9)
     np.testing.assert_allclose(xa.R_nb, xb.R_nb, rtol=0, atol=1e-12)
     np.testing.assert_allclose(xa.v_b, xb.v_b, rtol=0, atol=1e-9)
     np.testing.assert_allclose(xa.b_a, xb.b_a, rtol=0, atol=1e-12)

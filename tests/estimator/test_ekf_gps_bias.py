@@ -41,8 +41,8 @@ def test_gps_jacobian_eq40_with_error_state() -> None:
     num = -_numerical_jacobian(lambda d: gps_model(retract(x, d), obs, t_bg, 1e9).residual, IDX.dim)
     np.testing.assert_allclose(m.H, num, atol=1e-6)
     np.testing.assert_allclose(m.H[0:2, IDX.b_gps], np.eye(2))
-    z_p = x.p_n + x.R_nb @ t_bg
-    np.testing.assert_allclose(m.residual[0:2], obs.p_ant_n[NE] - z_p[NE] - x.b_gps_m, atol=1e-12)
+    z_p = x.p_nb + x.R_nb @ t_bg
+    np.testing.assert_allclose(m.residual[0:2], obs.p_ng[NE] - z_p[NE] - x.b_gps_m, atol=1e-12)
 
 
 def test_gauss_markov_block_of_transition_and_noise() -> None:
@@ -70,11 +70,11 @@ def test_stationary_variance_kept_and_decorrelation_over_tau() -> None:
     cfg = matching_config(SyntheticConfig())
     helper = StateHelper(cfg.imu, cfg.min_eigenvalue, 0.0, SIGMA_B, TAU_B)
     x, P = initial_state(0.0, np.zeros(3), np.array([0.0, 0.0, -9.80665]), np.zeros(3), 1.5, cfg.init, 0.0, SIGMA_B)
-    c0 = P[IDX.p.start, IDX.b_gps.start]
+    c0 = P[IDX.p_nb.start, IDX.b_gps.start]
     for _ in range(1000):  # 10 s at rest
         x, P = helper.propagate(x, P, np.zeros(3), np.array([0.0, 0.0, -9.80665]), 0.01)
     np.testing.assert_allclose(P[IDX.b_gps, IDX.b_gps], SIGMA_B**2 * np.eye(2), rtol=1e-9)
-    assert P[IDX.p.start, IDX.b_gps.start] == pytest.approx(c0 * math.exp(-10.0 / TAU_B), rel=1e-9)
+    assert P[IDX.p_nb.start, IDX.b_gps.start] == pytest.approx(c0 * math.exp(-10.0 / TAU_B), rel=1e-9)
 
 
 def test_initial_covariance_about_the_first_fix() -> None:
@@ -82,10 +82,10 @@ def test_initial_covariance_about_the_first_fix() -> None:
     x, P = initial_state(0.0, np.zeros(3), np.array([0.0, 0.0, -9.8]), np.zeros(3), 1.5, InitConfig(), 0.0, SIGMA_B)
     np.testing.assert_array_equal(x.b_gps_m, np.zeros(2))
     np.testing.assert_allclose(P[IDX.b_gps, IDX.b_gps], SIGMA_B**2 * np.eye(2))
-    np.testing.assert_allclose(P[IDX.p, IDX.b_gps][NE], -(SIGMA_B**2) * np.eye(2))
-    np.testing.assert_allclose(P[IDX.p_l, IDX.b_gps], P[IDX.p, IDX.b_gps])  # the clone shares it (Eq. 30)
+    np.testing.assert_allclose(P[IDX.p_nb, IDX.b_gps][NE], -(SIGMA_B**2) * np.eye(2))
+    np.testing.assert_allclose(P[IDX.p_nl, IDX.b_gps], P[IDX.p_nb, IDX.b_gps])  # the clone shares it (Eq. 30)
     T = np.zeros((2, IDX.dim))  # p + b: the antenna position the next fix measures, up to its white noise
-    T[:, IDX.p.start : IDX.p.start + 2] = T[:, IDX.b_gps] = np.eye(2)
+    T[:, IDX.p_nb.start : IDX.p_nb.start + 2] = T[:, IDX.b_gps] = np.eye(2)
     np.testing.assert_allclose(T @ P @ T.T, (1.5**2 - SIGMA_B**2) * np.eye(2))
     assert np.linalg.eigvalsh(P).min() > -1e-12
     _, P_small = initial_state(0.0, np.zeros(3), np.array([0, 0, -9.8]), np.zeros(3), 0.5, InitConfig(), 0.0, SIGMA_B)
@@ -108,9 +108,9 @@ def test_reset_keeps_the_error_state_consistent() -> None:
     x = x._replace(b_gps_m=np.array([0.4, -0.2]))
     obs = GpsObservation(0.0, np.array([10.0, -5.0, 0.0]), np.array([1.0, 0.0, 0.0]), 0.5, 0.1, True)
     x_r, P_r = reset_to_gps(helper, x, P, obs, np.zeros(3))
-    np.testing.assert_allclose(x_r.p_n[NE], obs.p_ant_n[NE] - x.b_gps_m, atol=1e-12)
-    np.testing.assert_allclose(P_r[IDX.p, IDX.p][NE, NE], (SIGMA_B**2 + 0.25) * np.eye(2), rtol=1e-12)
-    np.testing.assert_allclose(P_r[IDX.p, IDX.b_gps][NE], -(SIGMA_B**2) * np.eye(2), rtol=1e-12)
+    np.testing.assert_allclose(x_r.p_nb[NE], obs.p_ng[NE] - x.b_gps_m, atol=1e-12)
+    np.testing.assert_allclose(P_r[IDX.p_nb, IDX.p_nb][NE, NE], (SIGMA_B**2 + 0.25) * np.eye(2), rtol=1e-12)
+    np.testing.assert_allclose(P_r[IDX.p_nb, IDX.b_gps][NE], -(SIGMA_B**2) * np.eye(2), rtol=1e-12)
     np.testing.assert_allclose(P_r[IDX.b_gps, IDX.b_gps], P[IDX.b_gps, IDX.b_gps])
     assert np.linalg.eigvalsh(P_r).min() > -1e-9
 
@@ -159,7 +159,7 @@ def _mc(bias_state: bool, seeds: range) -> tuple[np.ndarray, np.ndarray, np.ndar
         flight = generate(sc)
         result = run_estimator(flight.records, cfg)
         e = position_error_n(flight, result.track.t_s, result.track.p_nb_m, result.nav_origin)[::10, NE]
-        P = result.track.P_p_m2[::10, NE, NE]
+        P = result.track.P_p_nb_m2[::10, NE, NE]
         nees_runs.append(np.einsum("ni,nij,nj->n", e, np.linalg.inv(P), e))
         inside.append(np.abs(e) <= 3.0 * np.sqrt(np.einsum("nii->ni", P)))
         nis += [u.nis for u in result.updates if u.sensor == "gps" and np.isfinite(u.nis)]

@@ -48,7 +48,7 @@ def test_control_resets_after_the_streak_an_outage_began() -> None:
     assert rec.reason == "chi2" and x1.gps == GpsRecovery(1, 0.0, True)  # armed, counting
     x2, _, rec2 = update_gps(helper, x1, P, obs._replace(t_s=100.25), cfg, GATE)
     assert rec2.accepted and rec2.reason == "reset" and x2.gps == GpsRecovery(0, 100.25, False)
-    np.testing.assert_allclose(x2.p_n[:2], obs.p_ant_n[:2])
+    np.testing.assert_allclose(x2.p_nb[:2], obs.p_ng[:2])
 
 
 def test_control_only_rejects_a_jump_right_after_accepted_fixes_and_untrusted_fixes() -> None:

@@ -34,16 +34,16 @@ def _numerical_jacobian(f, dim: int, h: float = 1e-6) -> np.ndarray:
 def _state(seed: int = 0) -> NavState:
     rng = np.random.default_rng(seed)
     R = so3.exp(rng.normal(0, 0.8, 3))
-    R_l = R @ so3.exp(rng.normal(0, 0.3, 3))
+    R_nl = R @ so3.exp(rng.normal(0, 0.3, 3))
     return NavState(
         t_s=1.0,
-        p_n=rng.normal(0, 5, 3),
+        p_nb=rng.normal(0, 5, 3),
         R_nb=R,
         v_b=rng.normal(0, 3, 3),
         b_g=rng.normal(0, 0.01, 3),
         b_a=rng.normal(0, 0.1, 3),
-        p_l=rng.normal(0, 5, 3),
-        R_l=R_l,
+        p_nl=rng.normal(0, 5, 3),
+        R_nl=R_nl,
         t_clone_s=0.9,
         omega_b=rng.normal(0, 0.5, 3),
     )
@@ -100,8 +100,8 @@ def test_noise_jacobian_eq24() -> None:
     num_a = _numerical_jacobian(lambda n: local(x1, integrate(x, gyro, accel - n, dt, G_N)[0]), 3)
     np.testing.assert_allclose(J_W[:, 0:3] / dt, num_g / dt, atol=2e-2)
     np.testing.assert_allclose(J_W[:, 3:6] / dt, num_a / dt, atol=2e-2)
-    np.testing.assert_allclose(J_W[IDX.bg, 6:9], dt * np.eye(3))  # bias random walks integrate over dt
-    np.testing.assert_allclose(J_W[IDX.ba, 9:12], dt * np.eye(3))
+    np.testing.assert_allclose(J_W[IDX.b_g, 6:9], dt * np.eye(3))  # bias random walks integrate over dt
+    np.testing.assert_allclose(J_W[IDX.b_a, 9:12], dt * np.eye(3))
 
 
 @pytest.mark.parametrize("s_vo", [0.0, 0.013])
@@ -109,8 +109,8 @@ def test_vo_relative_jacobian_eq32_34(s_vo: float) -> None:
     """Eq. 32-34, and with the optional VO-scale state (s_vo != 0) its (1 + s) rows and the s column."""
     x = _state(5)._replace(s_vo=s_vo)
     rng = np.random.default_rng(5)
-    z_R = x.R_l.T @ x.R_nb @ so3.exp(np.array([0.2, -0.3, 0.25]))  # far from the prediction: J_r matters
-    z_p = x.R_l.T @ (x.p_n - x.p_l) + rng.normal(0, 0.5, 3)
+    z_R = x.R_nl.T @ x.R_nb @ so3.exp(np.array([0.2, -0.3, 0.25]))  # far from the prediction: J_r matters
+    z_p = x.R_nl.T @ (x.p_nb - x.p_nl) + rng.normal(0, 0.5, 3)
     m = vo_relative_model(x, z_R, z_p, np.eye(6), 0.0, 1e9)
 
     def residual(d: np.ndarray) -> np.ndarray:
@@ -136,7 +136,7 @@ def test_vo_scale_random_walk_enters_the_noise_jacobian() -> None:
 def test_vo_pseudo_absolute_jacobian() -> None:
     x = _state(6)
     R_vo = x.R_nb @ so3.exp(np.array([-0.3, 0.1, 0.2]))
-    p_vo = x.p_n + np.array([1.0, -2.0, 0.5])
+    p_vo = x.p_nb + np.array([1.0, -2.0, 0.5])
     m = vo_pseudo_absolute_model(x, p_vo, R_vo, np.eye(6), 0.0, 1e9)
 
     def residual(d: np.ndarray) -> np.ndarray:
@@ -164,7 +164,7 @@ def test_baro_jacobian_eq42() -> None:
     num = -_numerical_jacobian(lambda d: baro_model(retract(x, d), 160.0, ref, 0.5, 0.0, 1e9).residual, IDX.dim)
     np.testing.assert_allclose(m.H, num, atol=1e-8)
     expected = np.zeros((1, IDX.dim))
-    expected[0, IDX.p.start + 2] = -1.0  # Eq. 42
+    expected[0, IDX.p_nb.start + 2] = -1.0  # Eq. 42
     expected[0, IDX.b_baro.start] = 1.0  # the optional bias slot (beyond the paper)
     np.testing.assert_array_equal(m.H, expected)
 

@@ -98,7 +98,7 @@ def test_result_contract_and_determinism() -> None:
     b = run_estimator(generate(sc).records, matching_config(sc))
     assert isinstance(a, EstimatorResult)
     n = a.track.t_s.size
-    assert a.track.p_nb_m.shape == (n, 3) and a.track.R_nb.shape == (n, 3, 3) and a.track.P_p_m2.shape == (n, 3, 3)
+    assert a.track.p_nb_m.shape == (n, 3) and a.track.R_nb.shape == (n, 3, 3) and a.track.P_p_nb_m2.shape == (n, 3, 3)
     assert a.track.b_g_rad_s.shape == (n, 3) and a.P_diag.shape == (n, IDX.dim)
     assert np.all(np.diff(a.track.t_s) > 0)
     assert all(isinstance(u, UpdateRecord) for u in a.updates)
@@ -109,7 +109,7 @@ def test_result_contract_and_determinism() -> None:
         assert a.timing[key] > 0
     # same input, same bytes
     assert a.track.p_nb_m.tobytes() == b.track.p_nb_m.tobytes()
-    assert a.track.P_p_m2.tobytes() == b.track.P_p_m2.tobytes()
+    assert a.track.P_p_nb_m2.tobytes() == b.track.P_p_nb_m2.tobytes()
     assert a.counters == b.counters
 
 
@@ -124,7 +124,7 @@ def test_pseudo_absolute_vo_is_overconfident() -> None:
         cfg = load(EkfConfig, merge(to_dict(matching_config(sc)), overrides))
         res = run_estimator(flight.records, cfg)
         e = position_error_n(flight, res.track.t_s, res.track.p_nb_m, res.nav_origin)
-        nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(res.track.P_p_m2), e)
+        nees = np.einsum("ni,nij,nj->n", e, np.linalg.inv(res.track.P_p_nb_m2), e)
         phase = (res.track.t_s > 5.0) & (res.track.t_s < 25.0)
         gps = [u for u in res.updates if u.sensor == "gps" and 5.0 < u.t_s < 25.0]
         stats[mode] = (nees[phase].mean(), np.mean([not u.accepted for u in gps]))

@@ -70,17 +70,17 @@ def _reference_step(x: NavState, gyro: np.ndarray, accel: np.ndarray, dt: float)
     R = x.R_nb
     a_n = (R @ E_half) @ f + G_N
     v_n = R @ x.v_b
-    x1 = x._replace(t_s=x.t_s + dt, p_n=x.p_n + (v_n + a_n * h) * dt, R_nb=R @ E, omega_b=w)
+    x1 = x._replace(t_s=x.t_s + dt, p_nb=x.p_nb + (v_n + a_n * h) * dt, R_nb=R @ E, omega_b=w)
     x1 = x1._replace(v_b=(v_n + a_n * dt) @ x1.R_nb)
     J = np.eye(IDX.dim)
-    J[IDX.p, IDX.theta] = -R @ so3.skew(x.v_b) * dt
-    J[IDX.p, IDX.v] = R * dt
-    J[IDX.theta, IDX.theta] = E.T
-    J[IDX.theta, IDX.bg] = -np.eye(3) * dt
-    J[IDX.v, IDX.theta] = so3.skew(R.T @ G_N) * dt
-    J[IDX.v, IDX.v] = np.eye(3) - so3.skew(w) * dt
-    J[IDX.v, IDX.bg] = -so3.skew(x.v_b) * dt
-    J[IDX.v, IDX.ba] = -np.eye(3) * dt
+    J[IDX.p_nb, IDX.theta_nb] = -R @ so3.skew(x.v_b) * dt
+    J[IDX.p_nb, IDX.v_b] = R * dt
+    J[IDX.theta_nb, IDX.theta_nb] = E.T
+    J[IDX.theta_nb, IDX.b_g] = -np.eye(3) * dt
+    J[IDX.v_b, IDX.theta_nb] = so3.skew(R.T @ G_N) * dt
+    J[IDX.v_b, IDX.v_b] = np.eye(3) - so3.skew(w) * dt
+    J[IDX.v_b, IDX.b_g] = -so3.skew(x.v_b) * dt
+    J[IDX.v_b, IDX.b_a] = -np.eye(3) * dt
     return x1, J
 
 
@@ -96,7 +96,7 @@ def test_float_step_matches_numpy_reference_to_rounding() -> None:
         dt = float(rng.uniform(0.002, 0.02))
         want, J_want = _reference_step(x, gyro, accel, dt)
         got = jac.propagate(x, gyro, accel, dt, G_N, None)
-        for name in ("p_n", "R_nb", "v_b", "omega_b"):
+        for name in ("p_nb", "R_nb", "v_b", "omega_b"):
             a, b = getattr(got, name), getattr(want, name)
             np.testing.assert_allclose(a, b, rtol=0, atol=4e-16 * max(1.0, np.abs(b).max()), err_msg=name)
         np.testing.assert_allclose(jac.J, J_want, rtol=0, atol=1e-15)

@@ -32,8 +32,8 @@ def test_the_gps_error_default_is_shared_but_read_only() -> None:
 def test_the_vo_chain_pose_is_named() -> None:
     pose = NavPose(np.ones(3), np.eye(3))
     x = _state()._replace(T_vo=pose)
-    p_n, R_nb = x.T_vo  # unpacks as the (p, R) pair it replaced
-    assert p_n is pose.p_n and R_nb is pose.R_nb and x.T_vo.R_nb is pose.R_nb
+    p_nb, R_nb = x.T_vo  # unpacks as the (p, R) pair it replaced
+    assert p_nb is pose.p_nb and R_nb is pose.R_nb and x.T_vo.R_nb is pose.R_nb
 
 
 def test_the_noise_index_tiles_the_columns_of_L() -> None:
@@ -46,10 +46,10 @@ def test_the_noise_index_tiles_the_columns_of_L() -> None:
     assert jac.L.shape == (IDX.dim, W_IDX.dim)
     r = math.sqrt(dt)
     for slot, noise, value in (
-        (IDX.theta, W_IDX.n_g, -sg * r),
-        (IDX.v, W_IDX.n_a, -sa * r),
-        (IDX.bg, W_IDX.r_g, sbg * r),
-        (IDX.ba, W_IDX.r_a, sba * r),
+        (IDX.theta_nb, W_IDX.n_g, -sg * r),
+        (IDX.v_b, W_IDX.n_a, -sa * r),
+        (IDX.b_g, W_IDX.r_g, sbg * r),
+        (IDX.b_a, W_IDX.r_a, sba * r),
         (IDX.b_baro, W_IDX.baro, sbaro * r),
         (IDX.b_gps, W_IDX.gps, sgps * math.sqrt(1.0 - math.exp(-2.0 * dt / tau))),
         (IDX.s_vo, W_IDX.vo_scale, svo * r),

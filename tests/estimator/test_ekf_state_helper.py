@@ -26,7 +26,7 @@ def test_propagation_keeps_clone_and_grows_current_pose() -> None:
     _, _, P0 = _propagated(0)
     _, x, P = _propagated(50)
     np.testing.assert_array_equal(P[IDX.clone, IDX.clone], P0[IDX.clone, IDX.clone])  # Eq. 27: clone is constant
-    assert np.trace(P[IDX.p, IDX.p]) > np.trace(P0[IDX.p, IDX.p])
+    assert np.trace(P[IDX.p_nb, IDX.p_nb]) > np.trace(P0[IDX.p_nb, IDX.p_nb])
     assert abs(x.t_s - 0.25) < 1e-12
     np.testing.assert_allclose(P, P.T, atol=1e-15)
 
@@ -34,8 +34,8 @@ def test_propagation_keeps_clone_and_grows_current_pose() -> None:
 def test_clone_copies_pose_blocks() -> None:
     helper, x, P = _propagated()
     xc, Pc = helper.clone(x, P)
-    np.testing.assert_array_equal(xc.p_l, x.p_n)
-    np.testing.assert_array_equal(xc.R_l, x.R_nb)
+    np.testing.assert_array_equal(xc.p_nl, x.p_nb)
+    np.testing.assert_array_equal(xc.R_nl, x.R_nb)
     assert xc.t_clone_s == x.t_s
     np.testing.assert_array_equal(Pc[IDX.clone, IDX.clone], P[np.ix_(IDX.pose, IDX.pose)])
     np.testing.assert_array_equal(Pc[IDX.clone, IDX.core], P[IDX.pose, IDX.core])
@@ -51,7 +51,7 @@ def test_update_joseph_form_and_gate() -> None:
     s = P[0, 0] + 0.04
     assert np.isclose(rec.nis, 0.01 / s) and np.isclose(rec.innovation_cov[0, 0], s)
     assert np.isclose(P1[0, 0], P[0, 0] * 0.04 / s)  # scalar Kalman: P (1 - K)
-    assert np.isclose(x1.p_n[0], x.p_n[0] + 0.1 * P[0, 0] / s)
+    assert np.isclose(x1.p_nb[0], x.p_nb[0] + 0.1 * P[0, 0] / s)
     far = ok._replace(residual=np.array([100.0]))
     x2, P2, rec2 = helper.update(x, P, far)
     assert not rec2.accepted and rec2.reason == "chi2" and rec2.nis > rec2.gate

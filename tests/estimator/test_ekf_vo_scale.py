@@ -28,7 +28,7 @@ def _run(scale_state: bool) -> tuple[Ekf, np.ndarray, np.ndarray]:
         ekf.process(rec)
         if isinstance(rec, ImuSample) and ekf.initialized:
             t.append(ekf.state.t_s)
-            p.append(ekf.state.p_n)
+            p.append(ekf.state.p_nb)
             sig.append(np.sqrt(ekf.covariance[IDX.s_vo, IDX.s_vo][0, 0]))
     ekf.flush()
     t_s = np.array(t)

@@ -43,7 +43,7 @@ def test_same_estimate_as_the_runners_variant(euroc_sequence) -> None:
     ours = run_on_dataset(root, {}, VoConfig())
     runner = run_ekf_variant("ekf", read_dataset(root), ours.config, VoConfig(), iter_frames(root))
     assert np.array_equal(ours.result.track.p_nb_m, runner.track.p_nb_m)
-    assert np.array_equal(ours.result.track.P_p_m2, runner.track.P_p_m2)
+    assert np.array_equal(ours.result.track.P_p_nb_m2, runner.track.P_p_nb_m2)
 
 
 def test_our_export_gives_the_runners_file(tmp_path) -> None:

@@ -31,7 +31,7 @@ def pair(request: pytest.FixtureRequest) -> tuple[NavTrack, EstimateTrack]:
     est = estimate_from_truth(gt, 100.0, (2.0, 3.0, 1.0), seed=request.param + 100, tau_s=5.0)
     R, t = R_from_euler_zyx(0.02, -0.01, 0.4), np.array([20.0, -10.0, 3.0])
     return gt, EstimateTrack(
-        est.t_s, est.p_nb_m @ R.T + t, np.einsum("ij,njk->nik", R, est.R_nb), est.v_n_m_s, est.P_p_m2
+        est.t_s, est.p_nb_m @ R.T + t, np.einsum("ij,njk->nik", R, est.R_nb), est.v_n_m_s, est.P_p_nb_m2
     )
 
 

@@ -61,7 +61,7 @@ def test_run_folder_re_read(tmp_path: Path) -> None:
     write_estimate(tmp_path, "ekf", est)
     gt_back, ests = read_run(tmp_path)
     assert list(ests) == ["ekf"]
-    np.testing.assert_allclose(ests["ekf"].P_p_m2, est.P_p_m2, rtol=1e-8)
+    np.testing.assert_allclose(ests["ekf"].P_p_nb_m2, est.P_p_nb_m2, rtol=1e-8)
     np.testing.assert_allclose(ests["ekf"].p_nb_m, est.p_nb_m, atol=1e-6)
     np.testing.assert_allclose(gt_back.p_nb_m, gt.p_nb_m, atol=1e-6)
 
@@ -69,7 +69,7 @@ def test_run_folder_re_read(tmp_path: Path) -> None:
 def test_estimate_without_covariance_file_has_zero_covariance(tmp_path: Path) -> None:
     gt = random_walk_track(2.0, 100.0, seed=6)
     write_tum(tmp_path / "vo_only.tum", gt.t_s, gt.p_nb_m, gt.R_nb)
-    assert not np.any(read_estimate(tmp_path, "vo_only").P_p_m2)
+    assert not np.any(read_estimate(tmp_path, "vo_only").P_p_nb_m2)
 
 
 @pytest.mark.parametrize(

@@ -76,7 +76,7 @@ def _run(sc, root: Path):
     gt = ground_truth_in_nav(ds.ground_truth, origin)
     i = np.searchsorted(gt.t_s, r.track.t_s).clip(0, gt.t_s.size - 1)
     err = r.track.p_nb_m - gt.p_nb_m[i]
-    sigma = np.sqrt(np.einsum("nii->ni", r.track.P_p_m2))
+    sigma = np.sqrt(np.einsum("nii->ni", r.track.P_p_nb_m2))
     return r, err, sigma
 
 
