@@ -1,7 +1,9 @@
 """Frozen EKF configuration (``EkfConfig``), loaded from YAML dicts with ``measurements.config.load``.
 
 IMU noise uses Kalibr names and units (continuous-time densities). Sigmas are 1-sigma. Angles in the
-config are in degrees where the key says ``_deg``, otherwise radians.
+config are in degrees where the key says ``_deg``, otherwise radians. A calibration that the dataset gives
+(the IMU's Kalibr noise, ``vo.T_bc``, ``gps.t_bg_m``) is ``None`` by default: ``estimator.configure`` takes it
+from the dataset, and the filter refuses to start without it where it needs it (``EkfConfig.require_calibration``).
 """
 
 from __future__ import annotations
@@ -12,12 +14,10 @@ from typing import Any, Literal
 import numpy as np
 
 from measurements.config import ConfigError, load
+from measurements.euroc.calibration import KALIBR_KEYS
 
 _POS = (0.0, None)
 _QUANTILE = (0.5, 0.999999)
-
-# Forward-looking camera: camera z (optical axis) = body x, camera x = body y, camera y = body z.
-_T_BC_FORWARD = ((0.0, 0.0, 1.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 
 Row4 = tuple[float, float, float, float]
 
@@ -40,12 +40,13 @@ class ImuInflationConfig:
 
 @dataclass(frozen=True)
 class ImuNoiseConfig:
-    """IMU noise densities (Kalibr names) and the largest sample interval integrated in one step."""
+    """IMU noise densities (Kalibr names) and the largest sample interval integrated in one step. A density left
+    ``None`` is the dataset's (``imu0/sensor.yaml``) times its ``in_flight_inflation`` factor."""
 
-    gyroscope_noise_density: float = field(default=1.7e-4, metadata={"range": _POS})  # rad/s/sqrt(Hz)
-    gyroscope_random_walk: float = field(default=2.0e-5, metadata={"range": _POS})  # rad/s^2/sqrt(Hz)
-    accelerometer_noise_density: float = field(default=2.0e-3, metadata={"range": _POS})  # m/s^2/sqrt(Hz)
-    accelerometer_random_walk: float = field(default=3.0e-4, metadata={"range": _POS})  # m/s^3/sqrt(Hz)
+    gyroscope_noise_density: float | None = field(default=None, metadata={"range": _POS})  # rad/s/sqrt(Hz)
+    gyroscope_random_walk: float | None = field(default=None, metadata={"range": _POS})  # rad/s^2/sqrt(Hz)
+    accelerometer_noise_density: float | None = field(default=None, metadata={"range": _POS})  # m/s^2/sqrt(Hz)
+    accelerometer_random_walk: float | None = field(default=None, metadata={"range": _POS})  # m/s^3/sqrt(Hz)
     max_dt_s: float = field(default=0.05, metadata={"range": (1e-4, None)})  # longer: an IMU gap, bridged
     # A jump beyond max_gap_s is taken for a corrupt timestamp and the sample dropped, unless the next sample
     # confirms it (a real dropout, then bridged).
@@ -81,7 +82,8 @@ class GpsConfig:
     """GPS update (Eq. 39-40), its health model (Sec. 4.4) and the recovery policy after an outage."""
 
     enabled: bool = True
-    t_bg_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # antenna in body FRD (the paper's t_ig)
+    # antenna in body FRD (the paper's t_ig), m; None: the dataset's (gps0/sensor.yaml t_bg_m)
+    t_bg_m: tuple[float, float, float] | None = None
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
     min_sats: int = field(default=4, metadata={"range": (0, None)})  # fewer: rejected ("gps_health" in the counters)
     good_sats: int = field(default=8, metadata={"range": (1, None)})  # fewer: sigmas inflated by good/num
@@ -133,7 +135,8 @@ class VoFusionConfig:
     vo_mode: Literal["relative", "pseudo_absolute"] = "relative"
     pseudo_absolute_until_s: float = field(default=220.0, metadata={"range": (0.0, None)})
     gate_quantile: float = field(default=0.95, metadata={"range": _QUANTILE})
-    T_bc: tuple[Row4, Row4, Row4, Row4] = _T_BC_FORWARD  # left camera pose in body (the paper's T_is)
+    # left camera pose in body (the paper's T_is); None: the dataset's (cam0/sensor.yaml T_BS)
+    T_bc: tuple[Row4, Row4, Row4, Row4] | None = None
     clone_time_tol_s: float = field(default=1e-6, metadata={"range": _POS})
     # VO-scale state (beyond the paper; on, docs/tuning.md): the VO measures (1 + s) times the true
     # translation, s a random walk from N(0, scale_sigma^2) with scale_random_walk_per_sqrt_s [1/sqrt(s)]. A
@@ -147,8 +150,8 @@ class VoFusionConfig:
 @dataclass(frozen=True)
 class EkfConfig:
     """Everything the stochastic-cloning EKF needs. The defaults are what every scenario flies (but for the
-    dataset's calibration, which ``estimator.configure`` adds, and ``scenarios/presets/tuning.yaml``'s in-flight
-    IMU inflation)."""
+    dataset's calibration, ``None`` here, which ``estimator.configure`` adds, and ``scenarios/presets/tuning.yaml``'s
+    in-flight IMU inflation)."""
 
     imu: ImuNoiseConfig = field(default_factory=ImuNoiseConfig)
     init: InitConfig = field(default_factory=InitConfig)
@@ -160,13 +163,32 @@ class EkfConfig:
     max_future_s: float = field(default=1.0, metadata={"range": (0.0, None)})  # measurement ahead of the IMU: refused
 
     def __post_init__(self) -> None:
-        T = np.asarray(self.vo.T_bc)
-        R = T[:3, :3]
-        rigid = np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) > 0
-        if not rigid or not np.allclose(T[3], [0, 0, 0, 1]):
-            raise ConfigError("vo.T_bc: not a rigid transform (rotation block must be orthonormal, last row 0 0 0 1)")
+        if self.vo.T_bc is not None:
+            T = np.asarray(self.vo.T_bc)
+            R = T[:3, :3]
+            rigid = np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) > 0
+            if not rigid or not np.allclose(T[3], [0, 0, 0, 1]):
+                raise ConfigError(
+                    "vo.T_bc: not a rigid transform (rotation block must be orthonormal, last row 0 0 0 1)"
+                )
         if self.init.nav_origin == "first_pose" and self.gps.enabled:
             raise ConfigError("init.nav_origin: first_pose needs gps.enabled false (fixes need a geodetic origin)")
+
+    def require_calibration(self, path: str = "ekf") -> None:
+        """A ConfigError for the first calibration the filter needs that is still ``None``: the IMU's Kalibr noise,
+        the camera extrinsic where the VO update is on, the antenna lever arm where the first fix makes the nav
+        origin."""
+        needed = (
+            *((f"imu.{k}", True, getattr(self.imu, k), f"imu0/sensor.yaml {k}") for k in KALIBR_KEYS),
+            ("vo.T_bc", self.vo.enabled, self.vo.T_bc, "cam0/sensor.yaml T_BS"),
+            ("gps.t_bg_m", self.init.nav_origin == "first_gps_fix", self.gps.t_bg_m, "gps0/sensor.yaml t_bg_m"),
+        )
+        for key, needs, value, source in needed:
+            if needs and value is None:
+                raise ConfigError(
+                    f"{path}.{key}: not set; it comes from the dataset ({source}, through estimator.configure) "
+                    "or is stated in the config"
+                )
 
 
 def load_ekf_config(data: dict[str, Any] | None, path: str = "ekf") -> EkfConfig:

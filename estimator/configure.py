@@ -8,10 +8,12 @@ folder. From the dataset (:mod:`measurements.euroc.calibration`), as a user of a
 - the IMU noise: ``imu0/sensor.yaml``'s Kalibr densities and random walks times the config's
   ``imu.in_flight_inflation`` factors (a density stated in the config's ``imu`` block is used as stated);
 - no ``gps0``: ``gps.enabled`` false and the nav frame at the first pose; no ``baro0``: ``baro.enabled`` false;
+  no ``cam0``: ``vo.enabled`` false;
 - ``init.heading_deg``: the true heading at take-off where the ground truth is geodetically referenced (our
   exports; the paper aligns the heading with NED), unless the config states it.
 
-A calibration stated in the config that disagrees with the dataset's is an error, never a silent choice.
+A calibration stated in the config that disagrees with the dataset's is an error, never a silent choice; so is
+one that the filter needs and neither the dataset nor the config gives (``EkfConfig.require_calibration``).
 """
 
 from __future__ import annotations
@@ -39,6 +41,10 @@ def configure(
     base = load_ekf_config(data, path)  # validates the config as stated, and gives the inflation factors
     if calib.stereo is not None:
         vo["T_bc"] = _agree(vo, "T_bc", calib.stereo.T_bc, f"{path}.vo.T_bc", "cam0/sensor.yaml T_BS")
+    elif vo.get("enabled") is True:
+        raise ConfigError(f"{path}.vo.enabled: true, but the dataset has no cam0/sensor.yaml")
+    else:
+        vo["enabled"] = False
     if calib.t_bg_m is not None:
         gps["t_bg_m"] = _agree(gps, "t_bg_m", calib.t_bg_m, f"{path}.gps.t_bg_m", "gps0/sensor.yaml t_bg_m")
     if calib.imu_noise is not None:
@@ -58,7 +64,9 @@ def configure(
     if heading is not None:
         init.setdefault("heading_deg", heading)
     data.update(imu=imu, gps=gps, vo=vo, init=init)
-    return load_ekf_config(data, path)
+    cfg = load_ekf_config(data, path)
+    cfg.require_calibration(path)
+    return cfg
 
 
 def true_heading_deg(ds: Dataset) -> float | None:

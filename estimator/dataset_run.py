@@ -85,7 +85,7 @@ def write_run(out_dir: str | Path, run: DatasetRun) -> list[Path]:
         "variant": name,
         "frame": "nav NED, origin the first GPS fix" if run.result.nav_origin else "nav NED, origin the first pose",
         "nav_origin": list(run.result.nav_origin) if run.result.nav_origin else None,  # lat deg, lon deg, h m
-        "t_bg_m": list(run.config.gps.t_bg_m),
+        "t_bg_m": None if run.config.gps.t_bg_m is None else list(run.config.gps.t_bg_m),
         "counters": run.result.counters,
         "timing": run.result.timing,
     }

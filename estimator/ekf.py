@@ -71,6 +71,7 @@ class Ekf:
     """Feed records with ``process_imu`` / ``process_gps`` / ``process_baro`` / ``process_relative_pose``."""
 
     def __init__(self, config: EkfConfig) -> None:
+        config.require_calibration()
         self.config = config
         b, g = config.baro, config.gps
         rw = b.bias_random_walk_m_sqrt_s if b.bias_state else 0.0
@@ -90,10 +91,11 @@ class Ekf:
             "baro": float(chi2.ppf(config.baro.gate_quantile, 1)),
             "vo": float(chi2.ppf(config.vo.gate_quantile, 6)),
         }
-        T_bc = np.asarray(config.vo.T_bc, float)
+        # a calibration the filter does not need (require_calibration) may be unset: NaN, so that a use would show
+        T_bc = np.asarray(config.vo.T_bc if config.vo.T_bc is not None else np.full((4, 4), np.nan), float)
         self._R_bc, self._t_bc = T_bc[:3, :3], T_bc[:3, 3]
         self._R_cb, self._t_cb = frames.inverse(self._R_bc, self._t_bc)
-        self._t_bg = np.asarray(config.gps.t_bg_m, float)
+        self._t_bg = np.asarray(config.gps.t_bg_m if config.gps.t_bg_m is not None else np.full(3, np.nan), float)
         self._steps: list[_Step] = []
         self._head = 0  # index of the oldest step still in the ring buffer
         self._pending: list[_Event] = []

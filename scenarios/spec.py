@@ -26,13 +26,13 @@ TUNING_FILE = Path(__file__).parent / "presets" / "tuning.yaml"
 @dataclass(frozen=True)
 class Scenario:
     sim: SimSpec
-    estimator: EkfConfig
+    estimator: EkfConfig  # what the scenario flies; its calibration None until the dataset's (estimator.configure)
     vo: VoConfig
     variants: tuple[str, ...]  # built-in variants (rows of measurements.variants.KINDS)
     gates: tuple[Gate, ...] = field(default_factory=tuple)
     source: str = ""
-    # the merged ``estimator:`` mapping (tuning.yaml under the scenario's): estimator.configure adds the
-    # dataset's calibration to it (``estimator`` above is the same without the dataset, for validation)
+    # the merged ``estimator:`` mapping (tuning.yaml under the scenario's) that ``estimator`` was loaded from:
+    # estimator.configure adds the dataset's calibration to it
     estimator_data: dict[str, Any] = field(default_factory=dict)
     external: tuple[ExternalVariant, ...] = ()  # external estimators, scored beside ``variants``
 

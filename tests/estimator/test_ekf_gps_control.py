@@ -41,7 +41,7 @@ def test_fusion_rejects_and_never_resets() -> None:
 
 
 def test_control_resets_after_the_streak_an_outage_began() -> None:
-    cfg = GpsConfig(recovery_rejections=2, recovery_min_outage_s=5.0)
+    cfg = GpsConfig(recovery_rejections=2, recovery_min_outage_s=5.0, t_bg_m=(0.0, 0.0, 0.0))
     obs = _far_fix(100.0)
     helper, x, P = _setup(last_accept_t_s=0.0)  # 100 s since the last accepted fix: an outage
     x1, _, rec = update_gps(helper, x, P, obs, cfg, GATE)
@@ -52,7 +52,7 @@ def test_control_resets_after_the_streak_an_outage_began() -> None:
 
 
 def test_control_only_rejects_a_jump_right_after_accepted_fixes_and_untrusted_fixes() -> None:
-    cfg = GpsConfig(recovery_rejections=1, recovery_min_outage_s=5.0, recovery_lockout_s=30.0)
+    cfg = GpsConfig(recovery_rejections=1, recovery_min_outage_s=5.0, recovery_lockout_s=30.0, t_bg_m=(0.0, 0.0, 0.0))
     helper, x, P = _setup(last_accept_t_s=99.0)  # a multipath jump, 1 s after an accepted fix
     x1, _, rec = update_gps(helper, x, P, _far_fix(100.0), cfg, GATE)
     assert rec.reason == "chi2" and not rec.accepted and x1.gps == GpsRecovery(1, 99.0, False)

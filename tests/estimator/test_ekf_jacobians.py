@@ -88,7 +88,12 @@ def test_noise_jacobian_eq24() -> None:
     x = _state(4)
     gyro, accel = np.array([0.2, 0.1, -0.4]), np.array([0.5, 0.3, -9.7])
     dt = 1e-3
-    sig = ImuNoiseConfig()
+    sig = ImuNoiseConfig(
+        gyroscope_noise_density=1.7e-4,
+        gyroscope_random_walk=2.0e-5,
+        accelerometer_noise_density=2.0e-3,
+        accelerometer_random_walk=3.0e-4,
+    )
     sg, sa = sig.gyroscope_noise_density, sig.accelerometer_noise_density
     x1, E = integrate(x, gyro, accel, dt, G_N)
     jac = ErrorJacobians(sg, sa, sig.gyroscope_random_walk, sig.accelerometer_random_walk)
