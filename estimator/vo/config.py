@@ -72,3 +72,6 @@ class VoConfig:
     max_epipolar_px: float = field(default=2.0, metadata=_r(0.1, None))
     min_parallax_deg: float = field(default=1.0, metadata=_r(0.0, 90.0))
     ba_iterations: int = field(default=3, metadata=_r(0, 50))
+    # Sec. 3.4's structure-only local BA at each keyframe (keyframe poses held fixed); off is an ablation: on the
+    # rendered northbound leg of gps_outage_500s it shrinks the VO's translation (docs/tuning.md)
+    local_ba: bool = True

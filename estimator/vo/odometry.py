@@ -298,7 +298,7 @@ class LongRangeStereoVO:
                     np.concatenate([has_right, np.ones(len(new), dtype=bool)]),
                 )
             )  # fmt: skip
-            if c.ba_iterations > 0 and len(m.keyframes) >= 2:
+            if c.local_ba and c.ba_iterations > 0 and len(m.keyframes) >= 2:
                 self._local_ba(cam)
         self._frames_since_kf = 0
         self._kf_landmarks = len(m.slots)
