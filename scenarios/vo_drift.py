@@ -1,0 +1,124 @@
+"""``python -m scenarios.vo_drift NAME [--seed N] --from T0 --to T1 [--set KEY=VALUE]...``: the VO alone on a
+scenario's rendered frames over [T0, T1] s, and the along-track scale error of its translation per window (the
+paper's Table 1 analogue for one stretch of flight, issue 11 Sec. 3).
+
+The long-range stereo VO (the scenario's ``vo:`` block, with ``--set`` overrides of ``VoConfig`` keys) starts
+from scratch at T0 and is handed the true relative camera pose as its prior, with 1 cm / 2 mrad of noise
+(``estimator.vo.synthetic.noisy_prior``): what it reports then is its own error, not an EKF's. Per window of
+``--window`` s: the distance flown by the left camera and the error of the VO's translation along the true one,
+in % of that distance (negative: the VO's translation is too short). Also printed: the VO's stated along-track
+sigma per frame (median, % of the step).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import asdict
+
+import numpy as np
+import yaml
+
+from estimator.vo.config import VoConfig
+from estimator.vo.odometry import LongRangeStereoVO
+from estimator.vo.synthetic import noisy_prior
+from measurements.cli import EXIT_OK, EXIT_USAGE, guarded
+from measurements.config import ConfigError, load
+from measurements.euroc.dataset import read_dataset
+from scenarios.spec import load_scenario
+from sim_world.export import ensure_dataset, frame_stream_from_truth
+from sim_world.render.calibration import make_calibration
+from sim_world.render.poses import poses_at
+
+PROG = "python -m scenarios.vo_drift"
+PRIOR_SIGMA_M, PRIOR_SIGMA_RAD = 0.01, 0.002
+
+
+def scale_windows(
+    t_s: np.ndarray, step_m: np.ndarray, along_m: np.ndarray, window_s: float, t0_s: float
+) -> list[tuple[float, float, float]]:
+    """(window start s, distance m, along-track error % of distance) per window of measurements ending in it;
+    ``step_m`` the true step length of each measurement, ``along_m`` the VO's translation projected on it."""
+    rows = []
+    for ta in np.arange(t0_s, float(t_s.max()) if len(t_s) else t0_s, window_s):
+        s = (t_s > ta) & (t_s <= ta + window_s)
+        dist = float(step_m[s].sum())
+        if dist > 0:
+            rows.append((float(ta), dist, 100.0 * (float(along_m[s].sum()) - dist) / dist))
+    return rows
+
+
+def run(name: str, seed: int | None, t0_s: float, t1_s: float, vo: VoConfig | None = None) -> dict[str, np.ndarray]:
+    """Per VO measurement over [t0_s, t1_s]: end time, true step (m), VO translation along it (m), stated sigma
+    along it (m)."""
+    sc = load_scenario(name, seed=seed)
+    ds = read_dataset(ensure_dataset(sc.sim)[0])
+    t = ds.camera_times_s[(ds.camera_times_s >= t0_s) & (ds.camera_times_s <= t1_s)]
+    if len(t) < 2:
+        raise ConfigError(f"--from/--to: [{t0_s}, {t1_s}] s holds {len(t)} camera frames; give a longer span")
+    p_wb, R_wb, _, _ = poses_at(ds.ground_truth, t)
+    T_bc = make_calibration(sc.sim.camera).T_bc
+    T_wc = np.tile(np.eye(4), (len(t), 1, 1))
+    T_wc[:, :3, :3], T_wc[:, :3, 3] = R_wb @ T_bc[:3, :3], p_wb + R_wb @ T_bc[:3, 3]
+    odometry, rng = LongRangeStereoVO(vo or sc.vo), np.random.default_rng(0)
+    index = {float(x): k for k, x in enumerate(t)}
+    rows = []
+    for k, frame in enumerate(frame_stream_from_truth(sc.sim, t, ds.ground_truth)):
+        a = None if odometry.anchor_t_s is None else index[float(odometry.anchor_t_s)]
+        T_ak = None if a is None else np.linalg.inv(T_wc[a]) @ T_wc[k]
+        prior = None if T_ak is None else noisy_prior(T_ak, t[a], t[k], PRIOR_SIGMA_M, PRIOR_SIGMA_RAD, rng)
+        out = odometry.process(frame, prior)
+        if out is None:
+            continue
+        T = np.linalg.inv(T_wc[index[float(out.t_from_s)]]) @ T_wc[k]
+        step = float(np.linalg.norm(T[:3, 3]))
+        if step > 1e-6:
+            u = T[:3, 3] / step
+            rows.append((t[k], step, float(u @ out.p_c0c1_m), float(np.sqrt(u @ out.cov[:3, :3] @ u))))
+    a = np.array(rows, float).reshape(-1, 4)
+    return {"t_s": a[:, 0], "step_m": a[:, 1], "along_m": a[:, 2], "sigma_along_m": a[:, 3]}
+
+
+def _vo_config(base: VoConfig, settings: list[str]) -> VoConfig:
+    over = {}
+    for s in settings:
+        key, sep, value = s.partition("=")
+        if not sep:
+            raise ConfigError(f"--set: expected KEY=VALUE, got {s!r}")
+        over[key] = yaml.safe_load(value)
+    return load(VoConfig, {**asdict(base), **over}, "vo")
+
+
+def main(argv: list[str] | None = None) -> int:
+    return guarded(lambda: _main(argv), PROG)
+
+
+def _main(argv: list[str] | None) -> int:
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
+    p.add_argument("scenario", help="scenario name (scenarios/<name>.yaml) or path to a scenario file")
+    p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--from", dest="t0", type=float, required=True, help="start of the span, s")
+    p.add_argument("--to", dest="t1", type=float, required=True, help="end of the span, s")
+    p.add_argument("--window", type=float, default=10.0, help="window length, s (default 10)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a VoConfig key; repeatable")
+    args = p.parse_args(argv)
+    try:
+        if not args.t1 > args.t0 or not args.window > 0:
+            raise ConfigError("--from/--to/--window: need --to > --from and --window > 0")
+        vo = _vo_config(load_scenario(args.scenario, seed=args.seed).vo, args.set)
+        r = run(args.scenario, args.seed, args.t0, args.t1, vo)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    for ta, dist, pct in scale_windows(r["t_s"], r["step_m"], r["along_m"], args.window, args.t0):
+        s = (r["t_s"] > ta) & (r["t_s"] <= ta + args.window)
+        sig = 100.0 * float(np.median(r["sigma_along_m"][s] / r["step_m"][s]))
+        print(f"{ta:7.1f} s  {dist:7.1f} m  along {pct:+6.2f} %  stated sigma/frame {sig:.2f} %")
+    total = float(r["step_m"].sum())
+    pct = 100.0 * (float(r["along_m"].sum()) - total) / total if total else float("nan")
+    print(f"{args.t0:.0f}-{args.t1:.0f} s: {total:.0f} m, along {pct:+.2f} %, {len(r['t_s'])} measurements")
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
