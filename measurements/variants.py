@@ -27,7 +27,9 @@ class VariantKind:
     description: str
     frames: bool = False  # consumes the rendered stereo frames (runs the long-range stereo VO on them)
     vo_overrides: tuple[tuple[str, object], ...] = ()  # VO settings changed from the scenario's ``vo:`` block
-    ideal_vo: bool = False  # fuses the dataset's ideal relative poses (mav0/ideal_vo0)
+    # the dataset's ideal relative poses it fuses: "ideal_vo0" (truth with white noise), "ideal_vo1" (truth with
+    # the real VO's per-frame noise and drift; measurements.euroc.dataset.IDEAL_VO_FOLDERS), "" none
+    ideal_vo: str = ""
     alignment: Alignment = "none"  # scored in the nav frame ("none"), or aligned to the truth first
     rerun_frames: bool = False  # its frames, tracked features and VO outputs go into run.rrd
     covariance: bool = True  # states a position covariance (NEES, within-3σ, ±3σ bands)
@@ -51,7 +53,10 @@ _ROWS = (
                 frames=True, vo_overrides=(("relative_to", "previous_frame"),), alignment="origin",
                 covariance=False),
     VariantKind("ekf_ideal_vo", "ekf", "IMU, GPS, barometer and the dataset's ideal relative poses (truth with "
-                "the VO's stated noise)", ideal_vo=True),
+                "the VO's stated noise)", ideal_vo="ideal_vo0"),
+    VariantKind("ekf_ideal_vo_drift", "ekf", "IMU, GPS, barometer and ideal relative poses with the real VO's "
+                "statistics (its stated per-frame noise, a correlated scale drift and a rotation drift it does not "
+                "state)", ideal_vo="ideal_vo1"),
     VariantKind("ekf_stereo_vo", "ekf", "the EKF with a static-baseline stereo VO (the long-range mechanisms off)",
                 frames=True, vo_overrides=(("long_range", False),)),
 )  # fmt: skip

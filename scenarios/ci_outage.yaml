@@ -5,7 +5,7 @@ images: cache  # the campaign's seeds share the clean renders (noise added on re
 mission: {preset: ci_outage}
 timeline:
   - {type: gps_outage, t0_s: 50.0, t1_s: 90.0}
-variants: [ekf, ekf_no_vo, ekf_ideal_vo]
+variants: [ekf, ekf_no_vo, ekf_ideal_vo, ekf_ideal_vo_drift]
 gates:
   # Gates on the median over seeds 1, 3, 4 (tests/scenarios/test_ci_scenarios.py), at about 1.3x the medians that
   # `python -m scenarios.campaign ci_outage --seeds 1,3,4` measures at commit 3a37181 (ratio gates at the median / 1.3),

@@ -4,7 +4,7 @@ seed: 7
 mission: {preset: paper_flight}
 timeline:
   - {type: gps_outage, t0_s: 300.0, t1_s: 360.0}
-variants: [ekf, ekf_no_vo, ekf_ideal_vo]
+variants: [ekf, ekf_no_vo, ekf_ideal_vo, ekf_ideal_vo_drift]
 gates:
   # The paper's Table 2 figures for the full system over [300, 360] s, against the truth the paper scored
   # against (truth: paper: GPS minus its first fix, barometer minus its value at rest); never loosened.

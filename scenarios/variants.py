@@ -87,7 +87,9 @@ def run_ekf_variant(
             raise ValueError(f"variant {name} needs rendered frames")
         odometry = _RecordingOdometry(LongRangeStereoVO(vo_config_for(kind, vo)), keep_frames_every)
     # the same record assembly as python -m estimator.run
-    res: EstimatorResult = estimate(ds, ekf, frames if odometry else None, odometry, ideal_vo=kind.ideal_vo)
+    res: EstimatorResult = estimate(
+        ideal_vo_dataset(kind, ds), ekf, frames if odometry else None, odometry, ideal_vo=bool(kind.ideal_vo)
+    )
     vo_ms = res.timing.get("vo_ms_per_frame_median")
     timing = {
         "ekf_us_per_imu_median": res.timing.get("us_per_imu_median"),
@@ -100,6 +102,12 @@ def run_ekf_variant(
         name, res.track, res.updates, res.counters, timing, res.nav_origin, odometry.outputs, odometry.frames,
         odometry.features_px,
     )  # fmt: skip
+
+
+def ideal_vo_dataset(kind: VariantKind, ds: Dataset) -> Dataset:
+    """The dataset as the variant reads it: ``ds.ideal_vo`` is the ideal stream its row names (``ideal_vo0``:
+    the records as read; ``ideal_vo1``: the drifting one in its place)."""
+    return replace(ds, ideal_vo=ds.relative_poses(kind.ideal_vo)) if kind.ideal_vo else ds
 
 
 def run_variant(

@@ -64,12 +64,11 @@ def write_dataset(
             "rate_hz": cfg.ground_truth_rate_hz,
         },
     )
-    dataset.write_relative_poses(
-        root,
-        "ideal_vo0",
-        sim.ideal_vo,
-        {"sensor_type": "relative_pose", "frame": "left camera", **to_dict(cfg.ideal_vo)},
-    )
+    for folder, poses, vo_cfg in zip(
+        dataset.IDEAL_VO_FOLDERS, (sim.ideal_vo, sim.ideal_vo_drift), (cfg.ideal_vo, cfg.ideal_vo_drift), strict=True
+    ):
+        meta = {"sensor_type": "relative_pose", "frame": "left camera", **to_dict(vo_cfg)}
+        dataset.write_relative_poses(root, folder, poses, meta)
     for i in (0, 1):
         dataset.write_camera_index(
             root, f"cam{i}", sim.camera_times_s, calibration_yaml(sim.calibration, i, spec.camera.rate_hz)

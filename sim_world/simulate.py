@@ -36,6 +36,7 @@ class Simulation:
     flight: FlightResult
     sensors: SensorStreams
     ideal_vo: list[RelativePose]
+    ideal_vo_drift: list[RelativePose]  # the ideal VO with the real VO's statistics (mav0/ideal_vo1)
     calibration: StereoCalibration
     camera_times_s: np.ndarray
     timing_s: dict[str, float] = field(default_factory=dict)
@@ -68,13 +69,16 @@ def simulate(spec: SimSpec, *, progress: bool = False, flight_cache: Path | None
     t1 = time.perf_counter()
     sensors = simulate_sensors(flight.trace, spec.sensors, spec.timeline, spec.seed)
     calib = make_calibration(spec.camera)
-    ideal_vo = IdealVoModel(spec.sensors.ideal_vo).simulate(
-        flight.trace, calib.T_bc, stream(spec.seed, "ideal_vo"), spec.timeline
+    ideal_vo, ideal_vo_drift = (  # each on its own stream, named as its sensors: kind
+        IdealVoModel(getattr(spec.sensors, kind)).simulate(
+            flight.trace, calib.T_bc, stream(spec.seed, kind), spec.timeline
+        )
+        for kind in ("ideal_vo", "ideal_vo_drift")
     )
     timing["sensors_s"] = time.perf_counter() - t1
     duration_s = float(flight.trace.t_s[-1])
     times = camera_times_s(spec.camera, duration_s, spec.timeline, spec.seed)
-    return Simulation(spec, terrain, flight, sensors, ideal_vo, calib, times, timing)
+    return Simulation(spec, terrain, flight, sensors, ideal_vo, ideal_vo_drift, calib, times, timing)
 
 
 def _flight(spec: SimSpec, terrain: Terrain, cache: Path | None, progress: bool) -> FlightResult:

@@ -3,7 +3,8 @@
 Layout under ``<root>/mav0/``: ``imu0``, ``gps0``, ``baro0``, ``state_groundtruth_estimate0`` (each a
 ``data.csv`` and a ``sensor.yaml``), ``gps0_reference`` (gps0's columns: every fix the receiver made, the
 ones withheld from the estimator during scripted outages included; for scoring against the paper's
-truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png`` only when images are written).
+truth), ``cam0``/``cam1`` (``data.csv`` + ``sensor.yaml``; ``data/*.png`` only when images are written), the ideal
+relative poses ``ideal_vo0`` (truth with white noise) and ``ideal_vo1`` (truth with the real VO's drift).
 Timestamps are integer nanoseconds on the one scenario clock.
 Every file is written to a temporary name and renamed (``measurements.io``).
 
@@ -40,6 +41,7 @@ GT_HEADER = (
     "b_w_RS_S_z [rad s^-1],b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2],"
     "w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],f_RS_S_x [m s^-2],f_RS_S_y [m s^-2],f_RS_S_z [m s^-2]"
 )
+IDEAL_VO_FOLDERS = ("ideal_vo0", "ideal_vo1")  # truth with white noise; with the real VO's drift (sim_world)
 VO_HEADER = "#t_from [ns],t_to [ns],p_x [m],p_y [m],p_z [m],q_x [],q_y [],q_z [],q_w [],cov_upper_6x6 (21 values)"
 CAM_HEADER = "#timestamp [ns],filename"
 
@@ -151,10 +153,17 @@ class Dataset:
     gps: list[GpsFix]
     baro: list[BaroSample]
     ground_truth: GroundTruthTrack | None  # None: the folder has no state_groundtruth_estimate0
-    ideal_vo: list[RelativePose]
+    ideal_vo: list[RelativePose]  # mav0/ideal_vo0: truth with white per-frame noise
     camera_times_s: np.ndarray
     sensor_yaml: dict[str, dict[str, Any]]
     gps_reference: list[GpsFix] = field(default_factory=list)  # mav0/gps0_reference; for scoring only
+    ideal_vo_drift: list[RelativePose] = field(default_factory=list)  # mav0/ideal_vo1: with the VO's drift
+
+    def relative_poses(self, folder: str) -> list[RelativePose]:
+        """The ideal relative-pose stream of ``folder`` (one of ``IDEAL_VO_FOLDERS``)."""
+        if folder not in IDEAL_VO_FOLDERS:
+            raise DatasetError(f"{folder}: not an ideal-VO folder; allowed: {', '.join(IDEAL_VO_FOLDERS)}")
+        return self.ideal_vo if folder == IDEAL_VO_FOLDERS[0] else self.ideal_vo_drift
 
 
 def read_rows(path: Path, ncols: int, values: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -249,24 +258,30 @@ def read_dataset(root: str | Path) -> Dataset:
 
     gt = _read_ground_truth(m, sensors)
 
-    ideal_vo: list[RelativePose] = []
-    vo_path = m / "ideal_vo0" / "data.csv"
-    if vo_path.is_file():
-        vo_latency = float(sensors.get("ideal_vo0", {}).get("latency_s", 0.0))
-        iu = np.triu_indices(6)
-        vo_t, vo_d = read_rows(vo_path, 2 + 3 + 4 + 21)
-        for t_from_ns, row in zip(vo_t.tolist(), vo_d, strict=True):
-            t0, t1, v = t_from_ns / 1e9, int(row[1]) / 1e9, row[2:]  # t_to [ns] < 2**53: exact as a float
-            cov = np.zeros((6, 6))
-            cov[iu] = v[7:]
-            cov = cov + np.triu(cov, 1).T
-            ideal_vo.append(
-                RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + vo_latency, mode="ideal")
-            )
+    ideal_vo, ideal_vo_drift = (read_relative_poses(m / folder, sensors) for folder in IDEAL_VO_FOLDERS)
 
     cam_csv = m / "cam0" / "data.csv"
     cam_t = read_rows(cam_csv, 2, values=False)[0] / 1e9 if cam_csv.is_file() else np.zeros(0)
-    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors, gps_reference)
+    return Dataset(root, imu, gps, baro, gt, ideal_vo, cam_t, sensors, gps_reference, ideal_vo_drift)
+
+
+def read_relative_poses(folder: Path, sensors: dict[str, dict[str, Any]]) -> list[RelativePose]:
+    """A relative-pose folder (``write_relative_poses``'s columns; latency from ``sensors[folder name]``); empty
+    where the folder has no data.csv."""
+    path = folder / "data.csv"
+    if not path.is_file():
+        return []
+    latency = float(sensors.get(folder.name, {}).get("latency_s", 0.0))
+    iu = np.triu_indices(6)
+    vo_t, vo_d = read_rows(path, 2 + 3 + 4 + 21)
+    out = []
+    for t_from_ns, row in zip(vo_t.tolist(), vo_d, strict=True):
+        t0, t1, v = t_from_ns / 1e9, int(row[1]) / 1e9, row[2:]  # t_to [ns] < 2**53: exact as a float
+        cov = np.zeros((6, 6))
+        cov[iu] = v[7:]
+        cov = cov + np.triu(cov, 1).T
+        out.append(RelativePose(t0, t1, so3.R_from_quat_xyzw(v[3:7]), v[0:3], cov, t1 + latency, mode="ideal"))
+    return out
 
 
 def _read_gps(path: Path, latency_s: float) -> list[GpsFix]:

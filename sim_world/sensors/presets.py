@@ -15,18 +15,23 @@ from sim_world.sensors.ideal_vo import IdealVoConfig
 from sim_world.sensors.imu import ImuConfig
 
 PRESET_DIR = Path(__file__).resolve().parent / "presets"
-CONFIG_TYPES: dict[str, type] = {"imu": ImuConfig, "gps": GpsConfig, "baro": BaroConfig, "ideal_vo": IdealVoConfig}
+PRESET_FILES = {"ideal_vo_drift": "ideal_vo"}  # kinds that share another kind's presets file (else <kind>.yaml)
+# "ideal_vo": mav0/ideal_vo0 (the white-noise ceiling); "ideal_vo_drift": mav0/ideal_vo1 (the real VO's statistics)
+CONFIG_TYPES: dict[str, type] = {
+    "imu": ImuConfig, "gps": GpsConfig, "baro": BaroConfig, "ideal_vo": IdealVoConfig, "ideal_vo_drift": IdealVoConfig
+}  # fmt: skip
 DEFAULT_PRESETS = {
     "imu": "microstrain_3dm_gx3_35",
     "gps": "ublox_m8n_standalone",
     "baro": "ms5611",
     "ideal_vo": "long_range_stereo",
+    "ideal_vo_drift": "long_range_stereo_measured",
 }
 
 
 @cache
 def _presets(kind: str) -> dict[str, dict]:
-    data = yaml.safe_load((PRESET_DIR / f"{kind}.yaml").read_text())
+    data = yaml.safe_load((PRESET_DIR / f"{PRESET_FILES.get(kind, kind)}.yaml").read_text())
     if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
         raise ConfigError(f"{PRESET_DIR / kind}.yaml: expected a mapping of preset name -> parameters")
     return data
@@ -39,7 +44,7 @@ def preset_names(kind: str) -> tuple[str, ...]:
 
 
 def load_sensor_config(kind: str, preset: str | None = None, overrides: dict | None = None, path: str = "") -> Any:
-    """Config of sensor ``kind`` ("imu", "gps", "baro", "ideal_vo"): ``preset`` merged with ``overrides``.
+    """Config of sensor ``kind`` (a key of ``CONFIG_TYPES``): ``preset`` merged with ``overrides``.
 
     ``path`` is where the config sits in the scenario (e.g. "sensors.imu"), used in error messages. A
     ``None`` preset takes the kind's default (``DEFAULT_PRESETS``).

@@ -8,6 +8,7 @@ Scenario form (every key optional)::
       gps:  {preset: ublox_m8n_standalone}
       baro: {preset: ms5611}
       ideal_vo: {preset: long_range_stereo}
+      ideal_vo_drift: {preset: long_range_stereo_measured}
       ground_truth_rate_hz: 200.0
 
 Each sensor draws from its own stream ``sim_world.rng.stream(seed, <kind>)``. The barometer takes the
@@ -41,7 +42,8 @@ class SensorSuiteConfig:
     imu: ImuConfig
     gps: GpsConfig
     baro: BaroConfig
-    ideal_vo: IdealVoConfig
+    ideal_vo: IdealVoConfig  # mav0/ideal_vo0: the white-noise ceiling
+    ideal_vo_drift: IdealVoConfig  # mav0/ideal_vo1: the real VO's per-frame noise and drift
     origin: GeodeticOrigin
     ground_truth_rate_hz: float = 200.0
 

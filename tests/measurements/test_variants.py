@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from measurements.euroc.dataset import IDEAL_VO_FOLDERS
 from measurements.variants import KINDS, NAMES, external_kind, kind_of
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -39,7 +40,11 @@ def test_every_variant_a_scenario_names_has_a_row() -> None:
 def test_rows_say_what_a_variant_is() -> None:
     assert [n for n, k in KINDS.items() if k.frames] == ["ekf", "vo_only", "ekf_stereo_vo"]
     assert [n for n, k in KINDS.items() if k.rerun_frames] == ["ekf"]  # one variant feeds run.rrd's camera
-    assert [n for n, k in KINDS.items() if k.ideal_vo] == ["ekf_ideal_vo"]
+    # each ideal-VO variant fuses one of the dataset's ideal streams: the white-noise ceiling, the real VO's statistics
+    assert {n: k.ideal_vo for n, k in KINDS.items() if k.ideal_vo} == {
+        "ekf_ideal_vo": "ideal_vo0", "ekf_ideal_vo_drift": "ideal_vo1"
+    }  # fmt: skip
+    assert {k.ideal_vo for k in KINDS.values() if k.ideal_vo} == set(IDEAL_VO_FOLDERS)
     assert {n: k.alignment for n, k in KINDS.items() if k.alignment != "none"} == {"vo_only": "origin"}
     assert [n for n, k in KINDS.items() if k.vo_alone] == [n for n, k in KINDS.items() if not k.covariance]
 

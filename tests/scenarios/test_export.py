@@ -20,7 +20,7 @@ from scenarios.registry import load_world
 from sim_world.export import ensure_dataset
 from sim_world.simulate import _read_flight
 
-FILES = ("imu0", "gps0", "gps0_reference", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "cam0")
+FILES = ("imu0", "gps0", "gps0_reference", "baro0", "state_groundtruth_estimate0", "ideal_vo0", "ideal_vo1", "cam0")
 
 
 def _export(tmp_path, name: str, seed: int):

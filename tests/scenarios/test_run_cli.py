@@ -49,7 +49,7 @@ def test_end_to_end_without_images_and_gate_failure(tmp_path, capsys) -> None:
         "  - {variant: ekf_ideal_vo, window: gps_outage, metric: rmse_m.x, threshold: 50.0}\n"
         "  - {variant: ekf_no_vo, window: full, metric: rmse_m.z, threshold: 1.0e-6}\n"
     )
-    path.write_text(CHEAP + "variants: [ekf_no_vo, ekf_ideal_vo]\n" + gates)
+    path.write_text(CHEAP + "variants: [ekf_no_vo, ekf_ideal_vo, ekf_ideal_vo_drift]\n" + gates)
     out = tmp_path / "run"
     rc = main([str(path), "--out", str(out), "--no-progress", "--rerun"])
     text = capsys.readouterr().out
@@ -63,8 +63,12 @@ def test_end_to_end_without_images_and_gate_failure(tmp_path, capsys) -> None:
     for key in ("rmse_m", "ate_rmse_m", "nees_pos_mean", "within_3sigma"):
         assert key in w["full"]
     assert doc["variants"]["ekf_no_vo"]["timing"]["ekf_us_per_imu_median"] > 0
-    for f in ("report.md", "ground_truth.tum", "ekf_no_vo.tum", "ekf_ideal_vo.tum", "run.rrd"):
+    tracks = ("ekf_no_vo.tum", "ekf_ideal_vo.tum", "ekf_ideal_vo_drift.tum")
+    for f in ("report.md", "ground_truth.tum", *tracks, "run.rrd"):
         assert (out / f).is_file(), f
+    # the drifting ideal VO is its own stream (mav0/ideal_vo1), fused by its own row: another estimate
+    assert (out / "ekf_ideal_vo_drift.tum").read_bytes() != (out / "ekf_ideal_vo.tum").read_bytes()
+    assert "ekf_ideal_vo_drift" in doc["variants"] and "ekf_ideal_vo_drift" in (out / "report.md").read_text()
     assert any((out / "plots").glob("*.png"))
 
 

@@ -80,6 +80,14 @@ def test_round_trip(tmp_path) -> None:
     assert ds.ground_truth.origin_lat_deg == gt.origin_lat_deg
     for a, b in zip(ds.ideal_vo, vo, strict=True):
         assert np.allclose(a.R_c0c1, b.R_c0c1, atol=1e-9) and np.allclose(a.cov, b.cov, rtol=1e-8)
+    assert ds.ideal_vo_drift == [] and ds.relative_poses("ideal_vo0") is ds.ideal_vo  # no ideal_vo1: none
+    dataset.write_relative_poses(tmp_path, "ideal_vo1", vo[::-1][:1], {"rate_hz": 10, "latency_s": 0.05})
+    ds = dataset.read_dataset(tmp_path)
+    (drift,) = ds.relative_poses("ideal_vo1")
+    assert drift.t_from_s == pytest.approx(vo[-1].t_from_s) and drift.arrival_s == pytest.approx(vo[-1].t_to_s + 0.05)
+    assert np.allclose(drift.p_c0c1_m, vo[-1].p_c0c1_m) and len(ds.ideal_vo) == len(vo)
+    with pytest.raises(dataset.DatasetError, match="not an ideal-VO folder"):
+        ds.relative_poses("vo0")
     assert ds.camera_times_s == pytest.approx([0.1, 0.2])
     assert ds.sensor_yaml["gps0"]["latency_s"] == 0.1
 
