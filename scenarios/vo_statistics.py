@@ -185,32 +185,50 @@ def band_summary(e: PoseErrors, window_s: float = 10.0) -> list[str]:
     return lines
 
 
+PROG = "python -m scenarios.vo_statistics"
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m scenarios.vo_statistics", description=__doc__)
-    ap.add_argument("scenario")
-    ap.add_argument("--seed", type=int, default=None)
-    ap.add_argument("--variant", default="ekf", help="ekf (the real VO) or an ideal-VO variant")
-    ap.add_argument("--save", type=Path, help="also write the relative poses to SAVE/mav0/vo0/ (dataset columns)")
-    ap.add_argument("--poses", type=Path, help="measure the relative poses saved in POSES/mav0/vo0/ instead")
-    args = ap.parse_args(argv)
+    from measurements.cli import guarded
+
+    return guarded(lambda: _main(argv), PROG)
+
+
+def _main(argv: list[str] | None) -> int:
+    from measurements.cli import EXIT_GATE_FAILED, EXIT_OK, EXIT_USAGE
+    from measurements.config import ConfigError
+    from measurements.euroc.dataset import DatasetError, read_dataset, read_relative_poses, write_relative_poses
     from measurements.variants import KINDS
     from scenarios.runner import configure_estimator
     from scenarios.spec import load_scenario
     from scenarios.variants import ideal_vo_dataset, run_ekf_variant
     from sim_world.export import ensure_dataset, frame_stream_from_truth
 
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scenario", help="a name from scenarios/ or a scenario file")
+    ap.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    ap.add_argument("--variant", default="ekf", help="ekf (the real VO, default) or an ideal-VO variant")
+    ap.add_argument("--save", type=Path, help="also write the relative poses to SAVE/mav0/vo0/ (dataset columns)")
+    ap.add_argument("--poses", type=Path, help="measure the relative poses saved in POSES/mav0/vo0/ instead")
+    args = ap.parse_args(argv)
     kind = KINDS.get(args.variant)
-    if kind is None or not (kind.ideal_vo or kind.frames) or not kind.is_ekf:
-        print(f"error: --variant {args.variant}: expected ekf or an ideal-VO variant", file=sys.stderr)
-        return 2
-    scenario = load_scenario(args.scenario, seed=args.seed)
+    if kind is None or not kind.is_ekf or not (kind.ideal_vo or kind.frames):
+        allowed = [n for n, k in KINDS.items() if k.is_ekf and (k.ideal_vo or k.frames)]
+        print(f"error: --variant {args.variant!r}: allowed: {', '.join(allowed)}", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        scenario = load_scenario(args.scenario, seed=args.seed)
+        poses_path = None if args.poses is None else args.poses / "mav0" / SAVED_FOLDER
+        if poses_path is not None and not (poses_path / "data.csv").is_file():
+            raise DatasetError(f"--poses: {poses_path / 'data.csv'}: missing")
+    except (ConfigError, DatasetError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_USAGE
     root, _ = ensure_dataset(scenario.sim, progress=False)
-    from measurements.euroc.dataset import read_dataset, read_relative_poses, write_relative_poses
-
     ds = read_dataset(root)
     cfg = configure_estimator(scenario, ds)
-    if args.poses is not None:
-        poses = read_relative_poses(args.poses / "mav0" / SAVED_FOLDER, {})
+    if poses_path is not None:
+        poses = read_relative_poses(poses_path, {})
     elif kind.ideal_vo:
         poses = ideal_vo_dataset(kind, ds).ideal_vo
     else:
@@ -218,14 +236,14 @@ def main(argv: list[str] | None = None) -> int:
         poses = run_ekf_variant(args.variant, ds, cfg, scenario.vo, frames).vo_outputs or []
     if len(poses) < 100:
         print(f"error: {len(poses)} relative poses: too few to measure", file=sys.stderr)
-        return 1
+        return EXIT_GATE_FAILED
     if args.save is not None:
-        write_relative_poses(args.save, SAVED_FOLDER, poses, {"sensor_type": "relative_pose", "frame": "left camera",
-                             "source": f"{args.scenario} seed {scenario.sim.seed} {args.variant}"})  # fmt: skip
-    e = pose_errors(ds, np.asarray(cfg.vo.T_bc), poses)
-    print(f"{args.scenario} seed {scenario.sim.seed} {args.variant}: {len(poses)} relative poses")
-    print("\n".join(band_summary(e)))
-    return 0
+        source = f"{scenario.name} seed {scenario.sim.seed} {args.variant}"
+        meta = {"sensor_type": "relative_pose", "frame": "left camera", "source": source}
+        write_relative_poses(args.save, SAVED_FOLDER, poses, meta)
+    print(f"{scenario.name} seed {scenario.sim.seed} {args.variant}: {len(poses)} relative poses")
+    print("\n".join(band_summary(pose_errors(ds, np.asarray(cfg.vo.T_bc), poses))))
+    return EXIT_OK
 
 
 if __name__ == "__main__":

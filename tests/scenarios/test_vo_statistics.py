@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from cheap_scenario import CHEAP
 
-from scenarios.vo_statistics import PoseErrors, gauss_markov_fit, stated_sigma_fit, window_means
+from measurements.cli import EXIT_OK, EXIT_USAGE
+from scenarios.vo_statistics import PoseErrors, gauss_markov_fit, main, stated_sigma_fit, window_means
 from sim_world.sensors.processes import gauss_markov
 
 
@@ -40,3 +42,28 @@ def test_white_noise_alone_fits_no_drift() -> None:
                    np.full(n, 0.005), np.full(n, 1e-4))  # fmt: skip
     w = window_means(e, 10.0)
     assert gauss_markov_fit(w.scale, w.scale_white_var, w.t_s, 10.0)[0] < 0.002  # the white 0.05 % of a window
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["nope"], "unknown scenario 'nope'"),
+        (["ci_outage", "--variant", "ekf_no_vo"], "--variant 'ekf_no_vo': allowed: ekf, ekf_ideal_vo"),
+        (["ci_outage", "--poses", "/nonexistent"], "--poses: /nonexistent/mav0/vo0/data.csv: missing"),
+    ],
+)
+def test_bad_usage_is_one_line_and_exit_2(argv, message, capsys) -> None:
+    assert main(argv) == EXIT_USAGE
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_measures_a_saved_stream_of_the_cheap_scenario(tmp_path, capsys) -> None:
+    """The drifting ideal stream of a cheap scenario, saved and measured again from the saved folder."""
+    path = tmp_path / "cheap.yaml"
+    path.write_text(CHEAP + "variants: [ekf_ideal_vo_drift]\n")
+    assert main([str(path), "--variant", "ekf_ideal_vo_drift", "--save", str(tmp_path / "s")]) == EXIT_OK
+    first = capsys.readouterr().out
+    assert "stated per-frame sigma: translation" in first and "scale drift (Gauss-Markov)" in first
+    assert main([str(path), "--variant", "ekf_ideal_vo_drift", "--poses", str(tmp_path / "s")]) == EXIT_OK
+    assert capsys.readouterr().out == first
