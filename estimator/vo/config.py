@@ -34,7 +34,8 @@ class VoConfig:
     search_radius_px: float = field(default=25.0, metadata=_r(1.0, None))  # guided search around the prediction
     stereo_patch_radius_px: int = field(default=3, metadata=_r(1, 10))
     max_disparity_px: float = field(default=64.0, metadata=_r(1.0, 300.0))
-    # Sub-pixel disparity (stereo_matching.py): "linear" pulls toward whole pixels, "bspline" does not (docs/tuning.md)
+    # Sub-pixel disparity (stereo_matching.py): "linear" pulls toward whole pixels, "bspline" does not; linear kept
+    # on the campaigns (docs/tuning.md)
     subpixel: str = field(default="linear", metadata={"choices": ("linear", "bspline")})
     stereo_search_margin_px: float = field(default=3.0, metadata=_r(0.5, 50.0))  # around a tracked point's disparity
     min_zncc: float = field(default=0.85, metadata=_r(-1.0, 1.0))
@@ -72,6 +73,6 @@ class VoConfig:
     max_epipolar_px: float = field(default=2.0, metadata=_r(0.1, None))
     min_parallax_deg: float = field(default=1.0, metadata=_r(0.0, 90.0))
     ba_iterations: int = field(default=3, metadata=_r(0, 50))
-    # Sec. 3.4's structure-only local BA at each keyframe (keyframe poses held fixed); off is an ablation: on the
-    # rendered northbound leg of gps_outage_500s it shrinks the VO's translation (docs/tuning.md)
+    # Sec. 3.4's structure-only local BA at each keyframe (keyframe poses held fixed); off, an ablation, was less
+    # accurate in the EKF on gps_outage_500s and two ci_* flights (docs/tuning.md)
     local_ba: bool = True
