@@ -2,9 +2,10 @@
 rendered MuJoCo frames, against the renderer's depth (issue 11, Sec. 3; paper Sec. 3.1, Eq. 1).
 
 Frames are rendered at random level poses ``altitude`` metres above the ground under the camera (the default
-render world and camera of every scenario). Features come from the VO's detector (``detect_grid`` with the
-``VoConfig`` grid), their disparities from ``match_rows`` searched over [-1, max_disparity_px] as the VO does for
-a keyframe's new features. The truth is d = f_x B / z at the left feature, z the left camera's depth buffer
+render world and camera of every scenario). Features and their disparities come from the calls the VO makes for a
+keyframe's new features (``estimator.vo.odometry.detect_new_features`` and ``match_new_features``: the
+``VoConfig`` grid, a search over [-1, max_disparity_px]). The truth is d = f_x B / z at the left feature, z
+the left camera's depth buffer
 (along the optical axis, one value per pixel centre in the OpenCV convention of ``make_calibration``) with the
 disparity bilinearly interpolated at the feature (1/z is affine in the image over a plane). A feature is left out
 where its patch and margin see the sky, a depth discontinuity (the disparity is not a plane there to
@@ -26,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from estimator.vo import VoConfig
-from estimator.vo.features import detect_grid
-from estimator.vo.stereo_matching import SUBPIXEL, match_rows
+from estimator.vo.odometry import detect_new_features, match_new_features
+from estimator.vo.stereo_matching import SUBPIXEL
 from measurements.so3 import R_from_euler_zyx
 
 R_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
@@ -146,20 +147,13 @@ def measure(
     true, err = [], {m: [] for m in modes}
     for k, (p_w, R_wb) in enumerate(poses):
         left, right, z_left, z_right = render_pair(renderer, p_w, R_wb, supersample, None if clean else 0.1 * k)
-        uv = detect_grid(
-            left, np.zeros((0, 2)), c.grid_cols, c.grid_rows, c.features_per_cell, c.fast_threshold,
-            c.klt_window_px // 2 + 2,
-        )  # fmt: skip
+        uv = detect_new_features(left, np.zeros((0, 2)), c)
         d_true = true_disparity(z_left, z_right, uv, fb, half_window)
         keep = np.isfinite(d_true)
         uv, d_true = uv[keep], d_true[keep]
         true.append(d_true)
         for m in modes:
-            d = match_rows(
-                left, right, uv, np.full(len(uv), -1.0), np.full(len(uv), c.max_disparity_px),
-                c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey, m,
-            )  # fmt: skip
-            err[m].append(d - d_true)
+            err[m].append(match_new_features(left, right, uv, c, m) - d_true)
     return Samples(np.concatenate(true), {m: np.concatenate(e) for m, e in err.items()})
 
 

@@ -25,10 +25,10 @@ from estimator.vo.synthetic import noisy_prior
 from measurements.cli import EXIT_OK, EXIT_USAGE, guarded
 from measurements.config import ConfigError, load
 from measurements.euroc.dataset import read_dataset
+from scenarios.runner import configure_estimator
 from scenarios.spec import load_scenario
+from scenarios.vo_statistics import pose_errors, true_camera_poses
 from sim_world.export import ensure_dataset, frame_stream_from_truth
-from sim_world.render.calibration import make_calibration
-from sim_world.render.poses import poses_at
 
 PROG = "python -m scenarios.vo_drift"
 PRIOR_SIGMA_M, PRIOR_SIGMA_RAD = 0.01, 0.002
@@ -50,33 +50,27 @@ def scale_windows(
 
 def run(name: str, seed: int | None, t0_s: float, t1_s: float, vo: VoConfig | None = None) -> dict[str, np.ndarray]:
     """Per VO measurement over [t0_s, t1_s]: end time, true step (m), VO translation along it (m), stated sigma
-    along it (m)."""
+    along it (m) (``scenarios.vo_statistics.pose_errors`` against the dataset's truth)."""
     sc = load_scenario(name, seed=seed)
     ds = read_dataset(ensure_dataset(sc.sim)[0])
     t = ds.camera_times_s[(ds.camera_times_s >= t0_s) & (ds.camera_times_s <= t1_s)]
     if len(t) < 2:
         raise ConfigError(f"--from/--to: [{t0_s}, {t1_s}] s holds {len(t)} camera frames; give a longer span")
-    p_wb, R_wb, _, _ = poses_at(ds.ground_truth, t)
-    T_bc = make_calibration(sc.sim.camera).T_bc
-    T_wc = np.tile(np.eye(4), (len(t), 1, 1))
-    T_wc[:, :3, :3], T_wc[:, :3, 3] = R_wb @ T_bc[:3, :3], p_wb + R_wb @ T_bc[:3, 3]
+    T_bc = np.asarray(configure_estimator(sc, ds).vo.T_bc)
+    T_wc = true_camera_poses(ds, T_bc, t)
     odometry, rng = LongRangeStereoVO(vo or sc.vo), np.random.default_rng(0)
     index = {float(x): k for k, x in enumerate(t)}
-    rows = []
+    outputs = []
     for k, frame in enumerate(frame_stream_from_truth(sc.sim, t, ds.ground_truth)):
         a = None if odometry.anchor_t_s is None else index[float(odometry.anchor_t_s)]
         T_ak = None if a is None else np.linalg.inv(T_wc[a]) @ T_wc[k]
         prior = None if T_ak is None else noisy_prior(T_ak, t[a], t[k], PRIOR_SIGMA_M, PRIOR_SIGMA_RAD, rng)
-        out = odometry.process(frame, prior)
-        if out is None:
-            continue
-        T = np.linalg.inv(T_wc[index[float(out.t_from_s)]]) @ T_wc[k]
-        step = float(np.linalg.norm(T[:3, 3]))
-        if step > 1e-6:
-            u = T[:3, 3] / step
-            rows.append((t[k], step, float(u @ out.p_c0c1_m), float(np.sqrt(u @ out.cov[:3, :3] @ u))))
-    a = np.array(rows, float).reshape(-1, 4)
-    return {"t_s": a[:, 0], "step_m": a[:, 1], "along_m": a[:, 2], "sigma_along_m": a[:, 3]}
+        if (out := odometry.process(frame, prior)) is not None:
+            outputs.append(out)
+    e = pose_errors(ds, T_bc, outputs)
+    moving = e.step_m > 1e-6
+    return {"t_s": e.t_s[moving], "step_m": e.step_m[moving], "along_m": (e.step_m * (1.0 + e.scale))[moving],
+            "sigma_along_m": e.sigma_along_m[moving]}  # fmt: skip
 
 
 def _vo_config(base: VoConfig, settings: list[str]) -> VoConfig:

@@ -280,15 +280,9 @@ class LongRangeStereoVO:
             if c.long_range and len(keep):
                 self._triangulate_candidates(cam, T_mc, cov_X, keep, obs, has_right)
         with self._timer("detection"):
-            new_uv = detect_grid(
-                frame.left, m.uv[keep], c.grid_cols, c.grid_rows, c.features_per_cell, c.fast_threshold,
-                c.klt_window_px // 2 + 2,
-            )  # fmt: skip
+            new_uv = detect_new_features(frame.left, m.uv[keep], c)
         with self._timer("stereo_matching"):
-            d = match_rows(
-                frame.left, frame.right, new_uv, np.full(len(new_uv), -1.0), np.full(len(new_uv), c.max_disparity_px),
-                c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey, c.subpixel,
-            )  # fmt: skip
+            d = match_new_features(frame.left, frame.right, new_uv, c)
         with self._timer("mapping"):
             new = self._add_landmarks(cam, T_mc, cov_X, kf_id, new_uv, d, initial)
             m.keyframes.append(
@@ -412,6 +406,25 @@ class LongRangeStereoVO:
         )  # fmt: skip
         s = slots_used[good]
         m.P_m[s], m.cov_m[s] = P[good], cov[good]
+
+
+def detect_new_features(left: np.ndarray, tracked_uv: np.ndarray, c: VoConfig) -> np.ndarray:
+    """A keyframe's new features: FAST corners in the grid cells that hold no tracked feature (Sec. 3.5)."""
+    return detect_grid(
+        left, tracked_uv, c.grid_cols, c.grid_rows, c.features_per_cell, c.fast_threshold, c.klt_window_px // 2 + 2
+    )
+
+
+def match_new_features(
+    left: np.ndarray, right: np.ndarray, uv: np.ndarray, c: VoConfig, subpixel: str | None = None
+) -> np.ndarray:
+    """Disparities of a keyframe's new features, searched over the whole range (Sec. 3.1); ``subpixel`` overrides
+    the config's refinement (the disparity bench compares them)."""
+    n = len(uv)
+    return match_rows(
+        left, right, uv, np.full(n, -1.0), np.full(n, c.max_disparity_px), c.stereo_patch_radius_px, c.min_zncc,
+        c.min_texture_grey, subpixel or c.subpixel,
+    )  # fmt: skip
 
 
 def _validate(frame: StereoFrame) -> None:
