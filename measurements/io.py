@@ -9,6 +9,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import IO
 
+import numpy as np
+
 
 @contextmanager
 def atomic_open(path: str | Path, mode: str = "w") -> Iterator[IO]:
@@ -36,3 +38,12 @@ def atomic_write_text(path: str | Path, text: str) -> None:
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:
     with atomic_open(path, "wb") as f:
         f.write(data)
+
+
+def format_rows(data: np.ndarray, fmt: str) -> str:
+    """The text ``np.savetxt(f, data, fmt=fmt)`` writes for a 2-D float array (one ``fmt`` per row, same bytes),
+    formatted in one ``%`` operation instead of one per row: several times faster on long trajectories."""
+    data = np.asarray(data, dtype=float)
+    if data.size == 0:
+        return ""
+    return ((fmt + "\n") * data.shape[0]) % tuple(data.ravel().tolist())

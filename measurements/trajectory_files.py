@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from measurements.io import atomic_open
+from measurements.io import atomic_open, format_rows
 from measurements.so3 import R_from_quat_xyzw, quat_xyzw_from_R
 
 _TUM_FMT = "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f"
@@ -31,7 +31,7 @@ def write_tum(path: str | Path, t_s: np.ndarray, p_nb_m: np.ndarray, R_nb: np.nd
     data = np.column_stack([t_s, p_nb_m, quat_xyzw_from_R(np.asarray(R_nb).reshape(-1, 3, 3))])
     with atomic_open(path, "w") as f:
         f.write("# t x y z qx qy qz qw (nav NED, body FRD, Hamilton xyzw)\n")
-        np.savetxt(f, data, fmt=_TUM_FMT)
+        f.write(format_rows(data, _TUM_FMT))
 
 
 def read_tum_poses(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -45,7 +45,7 @@ def write_covariance(path: str | Path, t_s: np.ndarray, P_p_nb_m2: np.ndarray) -
     data = np.column_stack([t_s, np.asarray(P_p_nb_m2)[:, _UPPER[0], _UPPER[1]]])
     with atomic_open(path, "w") as f:
         f.write(_COV_HEADER + "\n")
-        np.savetxt(f, data, fmt=_COV_FMT)
+        f.write(format_rows(data, _COV_FMT))
 
 
 def read_covariance(path: str | Path) -> tuple[np.ndarray, np.ndarray]:

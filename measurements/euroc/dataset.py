@@ -24,7 +24,7 @@ import numpy as np
 import yaml
 
 from measurements import BaroSample, GpsFix, GroundTruthTrack, ImuSample, RelativePose, so3
-from measurements.io import atomic_write_text
+from measurements.io import atomic_write_text, format_rows
 
 IMU_HEADER = (
     "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
@@ -57,10 +57,8 @@ def ns(t_s: np.ndarray | float) -> np.ndarray:
 
 def _csv(header: str, t_ns: np.ndarray, cols: np.ndarray, fmt: str = "%.9e") -> str:
     """CSV text: integer-ns first column, then ``cols`` formatted with ``fmt`` (exact for ns < 2**53)."""
-    buf = io.StringIO()
     data = np.column_stack([np.asarray(t_ns, dtype=float), cols]) if len(t_ns) else np.zeros((0, 1 + cols.shape[1]))
-    np.savetxt(buf, data, fmt=["%d"] + [fmt] * cols.shape[1], delimiter=",", header=header[1:], comments="#")
-    return buf.getvalue()
+    return header + "\n" + format_rows(data, ",".join(["%d"] + [fmt] * cols.shape[1]))
 
 
 def _write_yaml(path: Path, data: dict[str, Any]) -> None:

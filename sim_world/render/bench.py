@@ -4,7 +4,8 @@ Prints stereo pairs/s at 640x480 at about 10 m and 150 m above ground: in one pr
 (``render``) and pipelined (``render_frames``), timed in interleaved blocks of N pairs (median of B blocks,
 so that both see the same machine load); and through the worker process. Also the ratio to a trivial GL
 scene on the same machine (to compare loaded machines), the terrain's levels of detail drawn, memory (RSS),
-the world build cost (median of R builds; texture synthesis uncached once) and the PNG disk cost.
+the world build cost (median of R builds; texture synthesis uncached once), the dataset's PNG disk cost and
+the clean-frame cache's cost per pair (size, CPU-ms to write and to read back) as ``.npy`` and as PNG.
 """
 
 from __future__ import annotations
@@ -13,7 +14,9 @@ import argparse
 import os
 import resource
 import statistics
+import tempfile
 import time
+from pathlib import Path
 
 from sim_world.render import configure_backend
 
@@ -47,6 +50,29 @@ def path(terrain: Terrain, agl_m: float, n: int, rate_hz: float) -> tuple[np.nda
     p = np.c_[xy, terrain.height_m(xy[:, 0], xy[:, 1]) + agl_m]
     R = np.stack([R_ENU_NED @ R_from_euler_zyx(0.0, 0.0, np.deg2rad(45.0 + 2.0 * k / rate_hz)) for k in range(n)])
     return t, p, R
+
+
+def cache_costs(pairs: list[np.ndarray]) -> dict[str, tuple[float, float, float]]:
+    """Clean-cache storage of (H, 2W) uint8 pairs: format -> (kB/pair, CPU-ms to write, CPU-ms to read back)."""
+    formats = {
+        "npy": (lambda f, a: np.save(f, a, allow_pickle=False), lambda f: np.load(f, allow_pickle=False)),
+        "png": (lambda f, a: cv2.imwrite(str(f), a, PNG_PARAMS), lambda f: cv2.imread(str(f), cv2.IMREAD_UNCHANGED)),
+    }
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, (write, read) in formats.items():
+            files = [Path(tmp) / f"{i}.{name}" for i in range(len(pairs))]
+            c0 = time.process_time()
+            for f, a in zip(files, pairs, strict=True):
+                write(f, a)
+            c1 = time.process_time()
+            for f, a in zip(files, pairs, strict=True):
+                if not np.array_equal(read(f), a):
+                    raise AssertionError(f"clean cache as {name}: a pair did not read back as written")
+            c2 = time.process_time()
+            n = len(pairs)
+            out[name] = (sum(f.stat().st_size for f in files) / n / 1e3, (c1 - c0) / n * 1e3, (c2 - c1) / n * 1e3)
+    return out
 
 
 def trivial_pairs_per_s(cam: CameraConfig, n: int) -> float:
@@ -137,16 +163,13 @@ def main(argv: list[str] | None = None) -> None:
             hist = np.bincount(np.concatenate(levels), minlength=world.terrain_lod_levels) / len(levels)
             print(f"  terrain tiles per level of detail (every 1st, 2nd, 4th, ... sample): {np.round(hist, 1)}")
             noisy = np.mean([len(cv2.imencode(".png", f.left, PNG_PARAMS)[1]) for f in frames[::10]])
-            clean = np.mean(
-                [
-                    len(cv2.imencode(".png", np.hstack(r.render_clean(pi, Ri)), PNG_PARAMS)[1])
-                    for pi, Ri in zip(p[::10], R[::10], strict=True)
-                ]
-            )
-            print(
-                f"  dataset PNG {noisy / 1e3:.0f} kB/image = {2 * noisy * 7200 / 1e9:.1f} GB per 720 s at 10 Hz; "
-                f"clean cache {clean / 1e3:.0f} kB/pair = {clean * 7200 / 1e9:.1f} GB per 720 s"
-            )
+            clean = [np.hstack(r.render_clean(pi, Ri)) for pi, Ri in zip(p[::10], R[::10], strict=True)]
+            print(f"  dataset PNG {noisy / 1e3:.0f} kB/image = {2 * noisy * 7200 / 1e9:.1f} GB per 720 s at 10 Hz")
+            for fmt, (kb, write_ms, read_ms) in cache_costs(clean).items():
+                print(
+                    f"  clean cache as {fmt}: {kb:.0f} kB/pair = {kb * 7200 / 1e6:.1f} GB per 720 s; "
+                    f"write {write_ms:.2f}, read {read_ms:.2f} CPU-ms/pair"
+                )
     print(f"RSS: {rss:.0f} MB with one renderer ({rss - rss0:.0f} MB for the renderer)")
     for agl in (10.0, 150.0):
         times, p, R = path(terrain, agl, args.frames * args.blocks + 1, cam.rate_hz)

@@ -76,7 +76,12 @@ def read_frame(mav0: str | Path, t_s: float, calib: StereoCalibration) -> Stereo
 class CleanFrameCache:
     """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain, the renderer's source
     code and the pose, so that runs that differ only in seed or estimator settings render each pose once;
-    noise is added on reading."""
+    noise is added on reading.
+
+    A pair is stored as one uncompressed ``.npy`` (H, 2W) uint8 array: twice the disk of a level-1 PNG, but
+    about 15x cheaper to read and 6x or more cheaper to write, which every seed of a campaign pays for each
+    of its frames (``python -m sim_world.render.bench`` measures both formats).
+    """
 
     def __init__(self, renderer: StereoRenderer, root: str | Path = ".cache/render/frames") -> None:
         self.renderer = renderer
@@ -89,18 +94,27 @@ class CleanFrameCache:
         for src in sorted(Path(__file__).parent.glob("*.py")):  # a change to how images are made renders anew
             h.update(src.read_bytes())
         self.dir = Path(root) / h.hexdigest()[:16]
+        self._shape = (renderer.cam_cfg.height_px, 2 * renderer.cam_cfg.width_px)
 
     def frame(self, t_s: float, p_w: np.ndarray, R_wb: np.ndarray) -> StereoFrame:
         """The noisy frame at ``t_s``: clean images from the cache (rendered and stored on a miss)."""
         pose = np.concatenate([np.asarray(p_w, float).ravel(), np.asarray(R_wb, float).ravel()])
-        path = self.dir / f"{hashlib.sha256(np.round(pose, 9).tobytes()).hexdigest()[:20]}.png"
-        pair = cv2.imread(str(path), cv2.IMREAD_UNCHANGED) if path.exists() else None
+        path = self.dir / f"{hashlib.sha256(np.round(pose, 9).tobytes()).hexdigest()[:20]}.npy"
+        pair = self._read(path)
         if pair is None:
             left, right = self.renderer.render_clean(p_w, R_wb)
             pair = np.hstack([left, right])
             path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".tmp{os.getpid()}.png")  # concurrent runs may render the same pose
-            cv2.imwrite(str(tmp), pair, PNG_PARAMS)
+            tmp = path.with_suffix(f".tmp{os.getpid()}.npy")  # concurrent runs may render the same pose
+            np.save(tmp, pair, allow_pickle=False)
             tmp.replace(path)
         W = self.renderer.cam_cfg.width_px
         return self.renderer.expose(t_s, pair[:, :W], pair[:, W:])
+
+    def _read(self, path: Path) -> np.ndarray | None:
+        """The stored pair, or None if absent or unreadable (a damaged file is rendered and stored again)."""
+        try:
+            pair = np.load(path, allow_pickle=False)
+        except (OSError, ValueError, EOFError):
+            return None
+        return pair if pair.shape == self._shape and pair.dtype == np.uint8 else None

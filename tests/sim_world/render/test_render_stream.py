@@ -99,7 +99,7 @@ def test_clean_cache_reuses_renders_across_seeds(small_renderer, terrain, tmp_pa
     cache = CleanFrameCache(small_renderer, tmp_path)
     a = cache.frame(0.1, P_W[1], R_WB[1])
     b = cache.frame(0.1, P_W[1], R_WB[1])
-    assert len(list(cache.dir.glob("*.png"))) == 1
+    assert len(list(cache.dir.glob("*.npy"))) == 1
     assert a.left.tobytes() == b.left.tobytes()
     assert a.left.tobytes() == small_renderer.render(0.1, P_W[1], R_WB[1]).left.tobytes()
     small_renderer.seed, seed = 12, small_renderer.seed
@@ -107,7 +107,16 @@ def test_clean_cache_reuses_renders_across_seeds(small_renderer, terrain, tmp_pa
         c = cache.frame(0.1, P_W[1], R_WB[1])
     finally:
         small_renderer.seed = seed
-    assert len(list(cache.dir.glob("*.png"))) == 1 and c.left.tobytes() != a.left.tobytes()
+    assert len(list(cache.dir.glob("*.npy"))) == 1 and c.left.tobytes() != a.left.tobytes()
+
+
+def test_clean_cache_renders_a_damaged_pair_again(small_renderer, tmp_path):
+    cache = CleanFrameCache(small_renderer, tmp_path)
+    a = cache.frame(0.1, P_W[1], R_WB[1])
+    (path,) = cache.dir.glob("*.npy")
+    path.write_bytes(path.read_bytes()[:1000])  # a file cut short (a full disk, a killed copy)
+    b = cache.frame(0.1, P_W[1], R_WB[1])
+    assert b.left.tobytes() == a.left.tobytes() and path.stat().st_size > 1000
 
 
 def test_worker_with_clean_cache_gives_the_same_bytes_and_fills_the_cache(terrain, tmp_path):
@@ -116,7 +125,7 @@ def test_worker_with_clean_cache_gives_the_same_bytes_and_fills_the_cache(terrai
         list(stream_frames(WORLD, CameraConfig(), terrain.config, 11, TIMES, P_W, R_WB, clean_cache_dir=str(tmp_path)))
         for _ in range(2)  # the first run renders and stores, the second reads the cache
     ]
-    assert len(list(tmp_path.rglob("*.png"))) == len(TIMES)
+    assert len(list(tmp_path.rglob("*.npy"))) == len(TIMES)
     for run in cached:
         for f, g in zip(run, plain, strict=True):
             assert f.left.tobytes() == g.left.tobytes() and f.right.tobytes() == g.right.tobytes()
