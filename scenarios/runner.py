@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from estimator.config import EkfConfig
@@ -85,6 +86,9 @@ def run_scenario(scenario: Scenario, options: RunOptions) -> RunResult:
 
 def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     wall0 = time.perf_counter()
+    # A run already uses two cores (the render worker and the estimators) and a campaign one run per core:
+    # OpenCV's thread pool would only contend with them (the VO spends 10-25 % more CPU with it, same bytes).
+    cv2.setNumThreads(0)
     variants = options.variants or scenario.variants
     stage: dict[str, float] = {}
 

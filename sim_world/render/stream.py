@@ -62,6 +62,11 @@ def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir,
         from sim_world.render.gl import configure_backend
 
         configure_backend()  # before mujoco is imported in this fresh process
+        import cv2
+
+        # This process is one core of a run's two (the estimator has the other): OpenCV's own thread pool
+        # only adds contention, 4.8 against 3.0 CPU-ms per exposed pair here, the same bytes.
+        cv2.setNumThreads(0)
         from sim_world.render.renderer import StereoRenderer
         from sim_world.terrain import Terrain
 
