@@ -13,6 +13,7 @@ import threading
 import time
 import traceback
 from collections.abc import Iterator
+from multiprocessing import shared_memory
 
 import numpy as np
 
@@ -38,6 +39,36 @@ def _end_live_workers() -> None:
         proc.join(timeout=2.0)
 
 
+class _FrameSlots:
+    """``n`` stereo pairs of (H, W) uint8 images in one shared-memory block, so that a frame crosses from the
+    worker to the consumer as one copy in and one copy out instead of a pickle through a pipe (more copies and
+    a system call per 64 kB on both sides). The worker writes frame i into slot i mod n, then queues i; the consumer copies the
+    pair out before it takes the next index. At most ``queue_size`` indices wait in the queue, so with
+    n = queue_size + 2 the worker never overwrites a pair that has not been copied out."""
+
+    def __init__(self, shm: shared_memory.SharedMemory, cam_cfg: CameraConfig, n: int) -> None:
+        self._shm = shm
+        self._pairs = np.ndarray((n, 2, cam_cfg.height_px, cam_cfg.width_px), np.uint8, buffer=shm.buf)
+
+    @staticmethod
+    def nbytes(cam_cfg: CameraConfig, n: int) -> int:
+        return n * 2 * cam_cfg.height_px * cam_cfg.width_px
+
+    def put(self, i: int, left: np.ndarray, right: np.ndarray) -> None:
+        pair = self._pairs[i % len(self._pairs)]
+        pair[0], pair[1] = left, right
+
+    def get(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        pair = self._pairs[i % len(self._pairs)]
+        return pair[0].copy(), pair[1].copy()
+
+    def close(self, unlink: bool = False) -> None:
+        del self._pairs  # the view first: a block with a live view cannot be closed
+        self._shm.close()
+        if unlink:
+            self._shm.unlink()
+
+
 class RenderWorkerError(RuntimeError):
     """The render worker failed; the message carries its traceback."""
 
@@ -50,7 +81,7 @@ def _exit_when_orphaned(parent_pid: int) -> None:
     os._exit(1)
 
 
-def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir, parent_pid) -> None:
+def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir, parent_pid, shm_name, n_slots) -> None:
     # Ctrl-C reaches the whole process group: the parent handles it (and ends this worker), no second traceback.
     # SIGINT was blocked from the fork on (see stream_frames), so one that came while this process started up
     # is dropped here too.
@@ -78,15 +109,20 @@ def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir,
                 frames = (cache.frame(float(t), p_w[i], R_wb[i]) for i, t in enumerate(times_s))
             else:
                 frames = renderer.render_frames(times_s, p_w, R_wb, v_w, omega_b)  # pipelined
-            for i, f in enumerate(frames):
-                if stop.is_set():
-                    return
-                while not stop.is_set():
-                    try:
-                        out_q.put(("frame", i, f.left, f.right), timeout=_POLL_S)
-                        break
-                    except queue_mod.Full:
-                        continue
+            slots = _FrameSlots(shared_memory.SharedMemory(name=shm_name), cam_cfg, n_slots)
+            try:
+                for i, f in enumerate(frames):
+                    if stop.is_set():
+                        return
+                    slots.put(i, f.left, f.right)  # the slot's previous frame was copied out (see _FrameSlots)
+                    while not stop.is_set():
+                        try:
+                            out_q.put(("frame", i), timeout=_POLL_S)
+                            break
+                        except queue_mod.Full:
+                            continue
+            finally:
+                slots.close()
         out_q.put(("done",))
     except GLUnavailableError as e:
         out_q.put(("gl", str(e)))
@@ -129,7 +165,9 @@ def stream_frames(
     ctx = mp.get_context(start_method)
     in_q, out_q, stop = ctx.Queue(), ctx.Queue(maxsize=queue_size), ctx.Event()
     in_q.cancel_join_thread()  # never wait at exit to hand the poses to a worker that is gone
-    args = (world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, clean_cache_dir, os.getpid())
+    n_slots = queue_size + 2  # frames queued, the one the consumer copies out, the one the worker writes
+    shm = shared_memory.SharedMemory(create=True, size=_FrameSlots.nbytes(cam_cfg, n_slots))
+    args = (world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, clean_cache_dir, os.getpid(), shm.name, n_slots)
     proc = ctx.Process(target=_worker, args=args, name="stereo-render", daemon=True)
     # Small arguments (the poses follow through in_q) make start() quick; SIGINT, blocked meanwhile, is
     # inherited blocked by the worker, which then ignores it.
@@ -137,14 +175,19 @@ def stream_frames(
     try:
         proc.start()
         _LIVE[proc] = (in_q, out_q, stop)
+    except BaseException:
+        shm.close()
+        shm.unlink()
+        raise
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
     in_q.put((times_s, p_w, R_wb, v_w_m_s, omega_b_rad_s))
-    return _receive(proc, out_q, stop, times_s, calib)
+    return _receive(proc, out_q, stop, times_s, calib, _FrameSlots(shm, cam_cfg, n_slots))
 
 
-def _receive(proc, out_q, stop, times_s: np.ndarray, calib) -> Iterator[StereoFrame]:
-    """The worker's frames in order; on close or error, stop the worker and wait for it."""
+def _receive(proc, out_q, stop, times_s: np.ndarray, calib, slots: _FrameSlots) -> Iterator[StereoFrame]:
+    """The worker's frames in order, copied out of their shared slots; on close or error, stop the worker,
+    wait for it and free the shared memory."""
     n, received = len(times_s), 0
     try:
         while received < n:
@@ -159,7 +202,8 @@ def _receive(proc, out_q, stop, times_s: np.ndarray, calib) -> Iterator[StereoFr
             if msg[0] == "error":
                 raise RenderWorkerError(f"render worker failed:\n{msg[1]}")
             if msg[0] == "frame":
-                _, i, left, right = msg
+                i = msg[1]
+                left, right = slots.get(i)
                 received += 1
                 yield StereoFrame(t_s=float(times_s[i]), left=left, right=right, calib=calib)
     finally:
@@ -173,3 +217,4 @@ def _receive(proc, out_q, stop, times_s: np.ndarray, calib) -> Iterator[StereoFr
                 proc.join(timeout=0.05)
         proc.join()
         _LIVE.pop(proc, None)
+        slots.close(unlink=True)

@@ -1,5 +1,8 @@
 """Frames from the worker process, frames on disk, and the clean-frame cache."""
 
+import time
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -30,6 +33,22 @@ def test_worker_frames_equal_in_process_frames(small_renderer, terrain):
         g = small_renderer.render(t, p, R)
         assert f.left.tobytes() == g.left.tobytes() and f.right.tobytes() == g.right.tobytes()
         np.testing.assert_array_equal(f.calib.T_bc, g.calib.T_bc)
+
+
+def test_frames_through_the_shared_slots_are_never_overwritten_and_the_block_is_freed(small_renderer, terrain):
+    n = 9  # three times the slots of queue_size=1, taken by a slow consumer: the worker waits for each slot
+    t = np.arange(n) * 0.1
+    p = P_W[0] + np.outer(np.arange(n), [2.0, 1.0, 0.5])
+    R = np.tile(R_WB[0], (n, 1, 1))
+    shm_before = set(Path("/dev/shm").iterdir()) if Path("/dev/shm").is_dir() else set()
+    frames = []
+    for f in stream_frames(WORLD, CameraConfig(), terrain.config, 11, t, p, R, queue_size=1):
+        time.sleep(0.05)
+        frames.append(f)
+    for f, tk, pk, Rk in zip(frames, t, p, R, strict=True):
+        assert f.left.tobytes() == small_renderer.render(tk, pk, Rk).left.tobytes()
+    if Path("/dev/shm").is_dir():
+        assert set(Path("/dev/shm").iterdir()) == shm_before  # unlinked at the end of the stream
 
 
 def test_pipelined_frames_equal_frame_by_frame_and_hold_the_renderer(small_renderer):
