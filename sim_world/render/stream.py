@@ -42,9 +42,9 @@ def _end_live_workers() -> None:
 class _FrameSlots:
     """``n`` stereo pairs of (H, W) uint8 images in one shared-memory block, so that a frame crosses from the
     worker to the consumer as one copy in and one copy out instead of a pickle through a pipe (more copies and
-    a system call per 64 kB on both sides). The worker writes frame i into slot i mod n, then queues i; the consumer copies the
-    pair out before it takes the next index. At most ``queue_size`` indices wait in the queue, so with
-    n = queue_size + 2 the worker never overwrites a pair that has not been copied out."""
+    a system call per 64 kB on both sides). The worker writes frame i into slot i mod n, then queues i; the
+    consumer copies the pair out before it takes the next index. At most ``queue_size`` indices wait in the
+    queue, so with n = queue_size + 2 the worker never overwrites a pair that has not been copied out."""
 
     def __init__(self, shm: shared_memory.SharedMemory, cam_cfg: CameraConfig, n: int) -> None:
         self._shm = shm
