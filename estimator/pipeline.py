@@ -153,6 +153,8 @@ def run_estimator(
     updates = sorted(ekf.updates, key=lambda u: u.t_s)
     timing = _timing(cost, t_imu, t_other, clock() - wall0)
     timing["cpu_s"] = cpu_s
+    if odometry is not None:
+        timing["vo_cpu_s"] = cpu_vo
     if t_imu:
         timing["cpu_us_per_imu_mean"] = (cpu_s - cpu_vo) / len(t_imu) * 1e6
         n, c = np.diff(np.array(cpu_marks), axis=0).T

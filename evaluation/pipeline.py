@@ -73,7 +73,7 @@ def evaluate_run(
     also gets ``truth.paper`` (the accuracy keys against it) and ``paper_truth.tum`` is written.
     The runner's exit code is 0 when ``doc["passed"]``, else 1.
     """
-    t_start = time.perf_counter()
+    t_start, cpu_start = time.perf_counter(), time.process_time()
     out_dir = Path(out_dir)
     alignments = {name: (alignments or {}).get(name, kind_of(name).alignment) for name in estimates}
     updates = updates or {}
@@ -119,7 +119,8 @@ def evaluate_run(
     if stages_s is not None:
         scoring_s = time.perf_counter() - t_start
         doc["wall_s"] = round(wall_s + scoring_s, 2)
-        doc["stages_s"] = {k: round(v, 2) for k, v in {**stages_s, "scoring_s": scoring_s}.items()}
+        scoring = {"scoring_s": scoring_s, "scoring_cpu_s": time.process_time() - cpu_start}
+        doc["stages_s"] = {k: round(v, 2) for k, v in {**stages_s, **scoring}.items()}
     write_report(out_dir / "report.md", doc, plots)
     write_metrics_json(out_dir / "metrics.json", doc)
     return doc

@@ -9,13 +9,13 @@ The simulator's benchmark; it lives here because it takes a scenario name (``sce
 from __future__ import annotations
 
 import argparse
-import resource
 import statistics
 import sys
 import time
 
 from measurements.config import ConfigError
 from measurements.euroc.dataset import read_dataset
+from scenarios.cost import cpu_s
 from scenarios.registry import load_world
 from sim_world.export import ensure_dataset, frame_stream_from_truth
 from sim_world.simulate import simulate
@@ -66,19 +66,14 @@ def render_only(spec: SimSpec) -> None:
     time, pairs/s and the CPU-seconds of this process and the worker."""
     root, _ = ensure_dataset(spec)
     ds = read_dataset(root)
-    cpu0 = _cpu_s()
+    cpu0 = cpu_s()
     t0 = time.perf_counter()
     n = sum(1 for _ in frame_stream_from_truth(spec, ds.camera_times_s, ds.ground_truth))
     wall = time.perf_counter() - t0
     print(
         f"  render only ({spec.images}): {n} pairs in {wall:.1f} s wall = {n / wall:.1f} pairs/s, "
-        f"{_cpu_s() - cpu0:.0f} CPU-s (this process and the render worker)"
+        f"{cpu_s() - cpu0:.0f} CPU-s (this process and the render worker)"
     )
-
-
-def _cpu_s() -> float:
-    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from measurements.euroc.calibration import read_calibration
 from measurements.euroc.dataset import Dataset, DatasetError, read_dataset
 from measurements.paths import check_name, inside
 from measurements.variants import KINDS
+from scenarios.cost import cpu_s
 from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
@@ -91,10 +92,13 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     cv2.setNumThreads(0)
     variants = options.variants or scenario.variants
     stage: dict[str, float] = {}
+    own0 = cpu_s(children=False)
 
     root, _ = ensure_dataset(scenario.sim, options.cache_root, use_cache=options.use_cache, progress=options.progress)
     ds = read_dataset(root)
     stage["dataset_s"] = time.perf_counter() - wall0
+    own1, worker1 = cpu_s(children=False), cpu_s(own=False)
+    stage["dataset_cpu_s"] = own1 - own0
     est_cfg = configure_estimator(scenario, ds)
 
     external = [e for e in scenario.external if options.variants is None or e.name in options.variants]
@@ -102,6 +106,8 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     t = time.perf_counter()
     results = _run_variants(scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0)
     stage["estimation_s"] = time.perf_counter() - t
+    stage["estimation_cpu_s"] = cpu_s(children=False) - own1  # every VO and EKF thread, the frame hand-over
+    stage["render_worker_cpu_s"] = cpu_s(own=False) - worker1  # the worker process (joined by now)
     ext_tracks, ext_errors = _run_external(scenario, ds, external, out_dir, options.progress)
     if external:
         stage["external_s"] = time.perf_counter() - t - stage["estimation_s"]
@@ -239,6 +245,10 @@ def _timing(r: VariantResult) -> dict[str, float | None]:
     the interpreter (and the GIL) with the VO threads, so wall-clock per-sample figures include waiting; CPU
     time is the cost."""
     out = {k: r.timing.get(k) for k in ("ekf_us_per_imu_median", "vo_hz")}
+    if (cpu := r.timing.get("cpu_s")) is not None:  # the variant's thread: its VO and its EKF apart
+        vo_cpu = r.timing.get("vo_cpu_s")
+        out["ekf_cpu_s"] = round(cpu - (vo_cpu or 0.0), 2)
+        out["vo_cpu_s"] = round(vo_cpu, 2) if vo_cpu is not None else None
     for key in ("cpu_us_per_imu_mean", "cpu_us_per_imu_median"):
         cpu = r.timing.get(key)
         out[f"ekf_{key}"] = round(cpu, 1) if cpu else None

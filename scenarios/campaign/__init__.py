@@ -113,6 +113,7 @@ def _cost(plan: Plan, outcomes: dict, wall_s: float, backend: str, n_jobs: int) 
             "seed": j.seed,
             "cpu_s": outcomes[(j.setting.id, j.seed)].get("cpu_s"),
             "wall_s": outcomes[(j.setting.id, j.seed)].get("wall_s"),
+            "stages_s": outcomes[(j.setting.id, j.seed)].get("stages_s"),
             "resumed": outcomes[(j.setting.id, j.seed)].get("resumed", False),
         }
         for j in plan.jobs

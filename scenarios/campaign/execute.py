@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import multiprocessing as mp
 import os
-import resource
 import shutil
 import time
 import traceback
@@ -21,16 +20,11 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from measurements.config import ConfigError
 from measurements.io import atomic_write_text
 from scenarios.campaign.plan import Job
+from scenarios.cost import cpu_s
 from sim_world.export import ensure_dataset
 
 JOB_FILE = "job.json"
 BACKENDS = ("local", "ray")
-
-
-def cpu_s() -> float:
-    """User + system CPU seconds of this process and its waited-for children."""
-    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def is_finished(job: Job) -> bool:
@@ -52,6 +46,7 @@ def finished_outcome(job: Job) -> dict:
         "passed": rec["passed"],
         "cpu_s": rec["cpu_s"],
         "wall_s": rec["wall_s"],
+        "stages_s": rec.get("stages_s"),
         "resumed": True,
     }
 
@@ -68,7 +63,11 @@ def run_job(job: Job) -> dict:
         result = run_scenario(
             job.scenario(), RunOptions(out_dir=tmp, variants=job.variants, progress=False, cache_root=job.cache_root)
         )
-        cost = {"cpu_s": round(cpu_s() - cpu0, 2), "wall_s": round(time.perf_counter() - wall0, 2)}
+        cost = {
+            "cpu_s": round(cpu_s() - cpu0, 2),
+            "wall_s": round(time.perf_counter() - wall0, 2),
+            "stages_s": result.metrics.get("stages_s"),
+        }
         rec = {"key": job.key, "seed": job.seed, "setting": dict(job.setting.overrides), "passed": result.passed}
         atomic_write_text(tmp / JOB_FILE, json.dumps({**rec, **cost}, indent=2) + "\n")
         if job.run_dir.exists():  # a stale folder of another key

@@ -39,6 +39,15 @@ def test_ci_scenario_passes_its_gates_on_the_median_of_3_seeds(name: str, tmp_pa
     assert all(g["stat"] == "median" for g in doc["gates"])
     assert [r["status"] for r in doc["runs"]] == ["ok"] * 3, doc["runs"]
     assert rc == EXIT_OK, summary
+    # where each run's time went: every stage's CPU beside its wall time, the VO's apart from the EKF's
+    for run in doc["cost"]["runs"]:
+        stages = run["stages_s"]
+        assert {"dataset_cpu_s", "estimation_cpu_s", "render_worker_cpu_s", "scoring_cpu_s"} <= set(stages)
+        assert stages["estimation_cpu_s"] > 0 and stages["render_worker_cpu_s"] > 0  # noise is added per seed
+    metrics = json.loads((out / "runs" / "base" / "seed_1" / "metrics.json").read_text())
+    timing = metrics["variants"]["ekf"]["timing"]
+    assert timing["vo_cpu_s"] > 0 and timing["ekf_cpu_s"] > 0
+    assert metrics["variants"]["ekf_no_vo"]["timing"]["vo_cpu_s"] is None
 
 
 @pytest.mark.render

@@ -25,7 +25,11 @@ def test_rescore_a_runner_folder_keeps_every_key(tmp_path) -> None:
     first = json.loads((out / "metrics.json").read_text())
     for key in ("nav_origin_fix_error_m", "controller_tracking", "stages_s"):
         assert key in first, key
-    assert set(first["stages_s"]) == {"dataset_s", "estimation_s", "scoring_s"}
+    assert set(first["stages_s"]) == {
+        *("dataset_s", "estimation_s", "scoring_s"),
+        *("dataset_cpu_s", "estimation_cpu_s", "render_worker_cpu_s", "scoring_cpu_s"),
+    }
+    assert first["stages_s"]["render_worker_cpu_s"] == 0.0  # no frame variant: no worker
     timing = first["variants"]["ekf_no_vo"]["timing"]
     assert timing["ekf_cpu_us_per_imu_median"] > 0 and "ekf_cpu_us_per_imu_median" not in first["variants"]["ekf_no_vo"]
     again = rescore_run(out)
