@@ -42,6 +42,7 @@ class _NoiseIndex:
 
 
 W_IDX = _NoiseIndex()
+_CONST_CACHE = 64  # distinct step lengths whose dt-only Jacobian entries are kept (IMU rate, partial steps)
 # the diagonal blocks of L: each state slot with the noise that drives it (Eq. 24, 25, 28)
 _DIAGONAL = (
     (IDX.theta_nb, W_IDX.n_g),
@@ -147,13 +148,6 @@ class ErrorJacobians:
         self._dt = -1.0
         self._rdt = 0.0
         self._gps_decay = 1.0
-        self._gps_rows = np.arange(IDX.b_gps.start, IDX.b_gps.stop)
-        self._gps_cols = np.arange(W_IDX.gps.start, W_IDX.gps.stop)
-        d = np.arange(3)
-        self._J_rows = np.concatenate([IDX.theta_nb.start + d, IDX.v_b.start + d])
-        self._J_cols = np.concatenate([IDX.b_g.start + d, IDX.b_a.start + d])
-        self._L_rows = np.concatenate([np.arange(slot.start, slot.stop) for slot, _ in _DIAGONAL])
-        self._L_cols = np.concatenate([np.arange(w.start, w.stop) for _, w in _DIAGONAL])
         sigmas = (-sigma_g, -sigma_a, sigma_bg, sigma_ba, sigma_baro_rw, sigma_vo_scale_rw)  # in _DIAGONAL's order
         self._L_sig = np.concatenate(
             [np.full(slot.stop - slot.start, s) for (slot, _), s in zip(_DIAGONAL, sigmas, strict=True)]
@@ -162,6 +156,19 @@ class ErrorJacobians:
         def flat(rows: slice, cols: slice, r: np.ndarray, c: np.ndarray, col0: int = 0) -> np.ndarray:
             return (rows.start + r) * (IDX.dim + n_w) + col0 + cols.start + c
 
+        def diagonal(rows: slice, cols: slice, col0: int = 0) -> np.ndarray:
+            d = np.arange(rows.stop - rows.start)
+            return flat(rows, cols, d, d, col0)
+
+        # the entries that depend on dt only, in the order of _constant's values: the diagonals of J[theta_nb, b_g]
+        # and J[v_b, b_a], L's diagonal blocks, then (GPS-error state on) J_b and L_b
+        const = [diagonal(IDX.theta_nb, IDX.b_g), diagonal(IDX.v_b, IDX.b_a)]
+        const += [diagonal(slot, w, IDX.dim) for slot, w in _DIAGONAL]
+        if tau_gps_s != math.inf:
+            const += [diagonal(IDX.b_gps, IDX.b_gps), diagonal(IDX.b_gps, W_IDX.gps, IDX.dim)]
+        self._const_idx = np.concatenate(const)
+        self._const: dict[float, tuple[np.ndarray, float, float]] = {}  # dt -> (values, sqrt(dt), phi)
+        d = np.arange(3)
         # full blocks J[p_nb, theta_nb], J[p_nb, v_b], J[theta_nb, theta_nb] (row-major), then the off-diagonal
         # entries (0,1), (0,2), (1,0), (1,2), (2,0), (2,1) of J[v_b, b_g], J[v_b, theta_nb], J[v_b, v_b], L[v_b, n_g]
         full_r, full_c = np.repeat(d, 3), np.tile(d, 3)
@@ -224,14 +231,25 @@ class ErrorJacobians:
         self.JL.put(self._idx, np.fromiter(values, float, len(values)))
 
     def _fill_constant(self, dt: float) -> None:
-        """The diagonal blocks that depend on dt only (written element-wise: this runs on every partial step)."""
+        """Write the diagonal blocks that depend on dt only, computed once per distinct dt (this runs on
+        every partial step, and a re-integration repeats the same partial steps)."""
+        entry = self._const.get(dt)
+        if entry is None:
+            if len(self._const) >= _CONST_CACHE:
+                self._const.clear()
+            entry = self._const[dt] = self._constant(dt)
+        values, self._rdt, self._gps_decay = entry
+        self.JL.put(self._const_idx, values)
+        self._dt = dt
+
+    def _constant(self, dt: float) -> tuple[np.ndarray, float, float]:
+        """(values at ``_const_idx``, sqrt(dt), phi): J[theta_nb, b_g] = J[v_b, b_a] = -I dt, the n_g, n_a,
+        r_g, r_a (and baro, VO-scale) blocks of L, and where the GPS-error state is on, J_b and L_b (off or
+        constant: J_b = I, L_b = 0 as allocated, phi = 1)."""
         rdt = math.sqrt(dt)
-        self.J[self._J_rows, self._J_cols] = -dt  # J[theta_nb, b_g] = J[v_b, b_a] = -I dt
-        self.L[self._L_rows, self._L_cols] = self._L_sig * rdt  # n_g, n_a, r_g, r_a blocks
-        self._dt, self._rdt = dt, rdt
-        if self._tau_gps == math.inf:  # the GPS-error state is off (or constant): J_b = I, L_b = 0 as allocated
-            return
-        phi = math.exp(-dt / self._tau_gps)
-        self.J[self._gps_rows, self._gps_rows] = phi
-        self.L[self._gps_rows, self._gps_cols] = self._sigma_gps * math.sqrt(1.0 - phi * phi)
-        self._gps_decay = phi
+        parts = [np.full(6, -dt), self._L_sig * rdt]
+        phi = 1.0
+        if self._tau_gps != math.inf:
+            phi = math.exp(-dt / self._tau_gps)
+            parts += [np.full(2, phi), np.full(2, self._sigma_gps * math.sqrt(1.0 - phi * phi))]
+        return np.concatenate(parts), rdt, phi

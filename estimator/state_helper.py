@@ -62,6 +62,8 @@ class StateHelper:
             vo_scale_random_walk,
         )
         self._P_I = np.eye(self._jac.JL.shape[1])  # diag(P, I): the top-left block is overwritten per step
+        self._P_top = self._P_I[: IDX.dim, : IDX.dim]
+        self._JL_T = self._jac.JL.T
         self._min_eig = min_eigenvalue
         self.repairs = 0
 
@@ -77,9 +79,8 @@ class StateHelper:
         """Nominal step (Eq. 18) and P' = J P J^T + J_W Q J_W^T (Eq. 22-25, 27-29); the clone stays put."""
         jac = self._jac
         x_new = jac.propagate(x, gyro_b, accel_b, dt, self.g_n, t_new)
-        B = self._P_I
-        B[: IDX.dim, : IDX.dim] = P
-        return x_new, jac.JL @ B @ jac.JL.T  # J P J^T + L L^T in two products
+        self._P_top[...] = P
+        return x_new, jac.JL @ self._P_I @ self._JL_T  # J P J^T + L L^T in two products
 
     def update(self, x: NavState, P: np.ndarray, m: MeasurementModel) -> tuple[NavState, np.ndarray, UpdateRecord]:
         """Chi-square gate, then K = P H^T S^-1, x [+] K r (Eq. 37) and Joseph-form P (Eq. 38)."""
