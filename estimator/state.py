@@ -103,12 +103,12 @@ def retract(x: NavState, dx: np.ndarray) -> NavState:
     return NavState(
         x.t_s,
         x.p_nb + dx[IDX.p_nb],
-        x.R_nb @ exp_so3(*d[IDX.theta_nb]),
+        x.R_nb.dot(exp_so3(*d[IDX.theta_nb])),  # ndarray.dot: @'s BLAS call, less overhead
         x.v_b + dx[IDX.v_b],
         x.b_g + dx[IDX.b_g],
         x.b_a + dx[IDX.b_a],
         x.p_nl + dx[IDX.p_nl],
-        x.R_nl @ exp_so3(*d[IDX.theta_nl]),
+        x.R_nl.dot(exp_so3(*d[IDX.theta_nl])),
         x.t_clone_s,
         x.omega_b - dx[IDX.b_g],  # the last rate, re-corrected with the new gyro bias
         x.T_vo,

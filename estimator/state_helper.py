@@ -18,6 +18,8 @@ from estimator.state import IDX, NavState, retract
 from measurements import UpdateRecord
 
 _I = np.eye(IDX.dim)
+# The matrix products of propagate and update are ndarray.dot: the same BLAS calls as ``@`` (the same bits,
+# checked), at about half its per-call overhead on these small matrices.
 
 
 class MeasurementModel(NamedTuple):
@@ -80,7 +82,7 @@ class StateHelper:
         jac = self._jac
         x_new = jac.propagate(x, gyro_b, accel_b, dt, self.g_n, t_new)
         self._P_top[...] = P
-        return x_new, jac.JL @ self._P_I @ self._JL_T  # J P J^T + L L^T in two products
+        return x_new, jac.JL.dot(self._P_I).dot(self._JL_T)  # J P J^T + L L^T in two products
 
     def update(self, x: NavState, P: np.ndarray, m: MeasurementModel) -> tuple[NavState, np.ndarray, UpdateRecord]:
         """Chi-square gate, then K = P H^T S^-1, x [+] K r (Eq. 37) and Joseph-form P (Eq. 38)."""
@@ -88,8 +90,8 @@ class StateHelper:
         k = r.shape[0]
         if not (np.isfinite(r).all() and np.isfinite(H).all() and np.isfinite(R).all()):
             return x, P, rejected(m.sensor, m.t_s, "nan", k, m.gate)
-        PHt = P @ H.T
-        S = H @ PHt + R
+        PHt = P.dot(H.T)
+        S = H.dot(PHt) + R
         S = 0.5 * (S + S.T)
         try:
             S_inv = np.linalg.inv(S)
@@ -100,10 +102,10 @@ class StateHelper:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "singular", r, S, nis, m.gate)
         if not nis <= m.gate:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "chi2", r, S, nis, m.gate)
-        K = PHt @ S_inv
-        x_new = retract(x, K @ r)
-        IKH = _I - K @ H
-        P_new = IKH @ P @ IKH.T + K @ R @ K.T
+        K = PHt.dot(S_inv)
+        x_new = retract(x, K.dot(r))
+        IKH = _I - K.dot(H)
+        P_new = IKH.dot(P).dot(IKH.T) + K.dot(R).dot(K.T)
         return x_new, self.ensure_spd(P_new), UpdateRecord(m.sensor, m.t_s, True, "ok", r, S, nis, m.gate)
 
     def clone(self, x: NavState, P: np.ndarray) -> tuple[NavState, np.ndarray]:

@@ -27,7 +27,7 @@ from measurements import UpdateRecord, so3
 
 def predict_relative(x: NavState) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 31 at the estimate: (dR = R_nl^T R_nb, dp = R_nl^T (p_nb - p_nl)) from the clone to the current pose."""
-    return x.R_nl.T @ x.R_nb, x.R_nl.T @ (x.p_nb - x.p_nl)
+    return x.R_nl.T.dot(x.R_nb), x.R_nl.T.dot(x.p_nb - x.p_nl)  # ndarray.dot: @ with less per-call overhead
 
 
 def predicted_measurement(x: NavState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -51,7 +51,7 @@ def _jacobian(x: NavState, dR: np.ndarray, dp: np.ndarray, r_theta: np.ndarray) 
     H[0:3, IDX.s_vo.start] = dp
     Jinv = right_jacobian_inv(-r_theta)
     H[3:6, IDX.theta_nb] = Jinv
-    H[3:6, IDX.theta_nl] = -Jinv @ dR.T
+    H[3:6, IDX.theta_nl] = (-Jinv).dot(dR.T)
     return H
 
 
@@ -60,7 +60,7 @@ def vo_relative_model(
 ) -> MeasurementModel:
     """Residual of Eq. 35 and H of Eq. 34 for a body-frame relative pose with covariance (trans, rot)."""
     dR, dp = predict_relative(x)
-    r_theta = log_vec(dR.T @ R_b0b1)
+    r_theta = log_vec(dR.T.dot(R_b0b1))
     r = np.concatenate([p_b0b1 - _measured_translation(x, dp), r_theta])
     return MeasurementModel("vo", t_s, r, _jacobian(x, dR, dp, r_theta), cov_b, gate)
 
