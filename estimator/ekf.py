@@ -154,7 +154,7 @@ class Ekf:
         gyro = np.asarray(s.gyro_b_rad_s, dtype=float)
         accel = np.asarray(s.accel_b_m_s2, dtype=float)
         # a NaN/inf anywhere makes the dot product non-finite (one cheap check on the hot path)
-        if gyro.shape != (3,) or accel.shape != (3,) or not (math.isfinite(s.t_s) and math.isfinite(gyro @ accel)):
+        if gyro.shape != (3,) or accel.shape != (3,) or not (math.isfinite(s.t_s) and math.isfinite(gyro.dot(accel))):
             self.count("imu_nan")
             return
         last = self._last_t.get("imu")
