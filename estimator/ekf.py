@@ -276,7 +276,7 @@ class Ekf:
         if abs(x.t_clone_s - t_from_s) > self.config.vo.clone_time_tol_s:
             return None
         dR, p_b, H = predicted_measurement(x)
-        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, p_b, H @ P @ H.T)
+        R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, p_b, H.dot(P).dot(H.T))
         return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior")
 
     def state_at(self, t_s: float) -> tuple[NavState, np.ndarray] | None:
@@ -492,7 +492,7 @@ def _relative_pose_problem(t_from: float, t_to: float, R: np.ndarray, p: np.ndar
         return "bad_interval"
     (r0, r1, r2), (r3, r4, r5), (r6, r7, r8) = R.tolist()
     det = r0 * (r4 * r8 - r5 * r7) - r1 * (r3 * r8 - r5 * r6) + r2 * (r3 * r7 - r4 * r6)
-    if not ((np.abs(R.T @ R - _I3) <= _ORTHONORMAL_TOL).all() and det > 0):
+    if not ((np.abs(R.T.dot(R) - _I3) <= _ORTHONORMAL_TOL).all() and det > 0):
         return "bad_rotation"
     abs_cov = np.abs(cov)
     if not (np.abs(cov - cov.T) <= (1e-12 + 1e-9 * abs_cov.max()) + 1e-5 * abs_cov.T).all():

@@ -47,9 +47,9 @@ def antenna_observation(
 def predict_antenna(x: NavState, t_bg_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 39 (+ b): measured antenna position p + R t_bg + (b_n, b_e, 0) and velocity R (v_b + w x t_bg) in nav."""
     R = x.R_nb
-    z_p = x.p_nb + R @ t_bg_m
+    z_p = x.p_nb + R.dot(t_bg_m)  # ndarray.dot: the BLAS calls of @ with less per-call overhead
     z_p[_NE] += x.b_gps_m
-    return z_p, R @ _antenna_velocity_b(x, t_bg_m)
+    return z_p, R.dot(_antenna_velocity_b(x, t_bg_m))
 
 
 def _antenna_velocity_b(x: NavState, t_bg_m: np.ndarray) -> np.ndarray:
@@ -63,10 +63,10 @@ def gps_model(x: NavState, obs: GpsObservation, t_bg_m: np.ndarray, gate: float)
     H = np.zeros((4, IDX.dim))
     H[0:2, IDX.p_nb] = np.eye(3)[_NE]
     H[0:2, IDX.b_gps] = np.eye(2)
-    H[0:2, IDX.theta_nb] = -(R @ skew(t_bg_m))[_NE]
-    H[2:4, IDX.theta_nb] = -(R @ skew(_antenna_velocity_b(x, t_bg_m)))[_NE]
+    H[0:2, IDX.theta_nb] = -R.dot(skew(t_bg_m))[_NE]
+    H[2:4, IDX.theta_nb] = -R.dot(skew(_antenna_velocity_b(x, t_bg_m)))[_NE]
     H[2:4, IDX.v_b] = R[_NE]
-    H[2:4, IDX.b_g] = (R @ skew(t_bg_m))[_NE]
+    H[2:4, IDX.b_g] = R.dot(skew(t_bg_m))[_NE]
     r = np.concatenate([obs.p_ng[_NE] - z_p[_NE], obs.v_n[_NE] - z_v[_NE]])
     Rm = np.diag([obs.sigma_p_m**2] * 2 + [obs.sigma_v_m_s**2] * 2)
     return MeasurementModel("gps", obs.t_s, r, H, Rm, gate)
