@@ -18,6 +18,8 @@ from estimator.state import IDX, NavState, retract
 from measurements import UpdateRecord
 
 _I = np.eye(IDX.dim)
+# The matrix products of propagate and update are ndarray.dot: the same BLAS calls as ``@`` (the same bits,
+# checked), at about half its per-call overhead on these small matrices.
 
 
 class MeasurementModel(NamedTuple):
@@ -62,6 +64,8 @@ class StateHelper:
             vo_scale_random_walk,
         )
         self._P_I = np.eye(self._jac.JL.shape[1])  # diag(P, I): the top-left block is overwritten per step
+        self._P_top = self._P_I[: IDX.dim, : IDX.dim]
+        self._JL_T = self._jac.JL.T
         self._min_eig = min_eigenvalue
         self.repairs = 0
 
@@ -77,9 +81,8 @@ class StateHelper:
         """Nominal step (Eq. 18) and P' = J P J^T + J_W Q J_W^T (Eq. 22-25, 27-29); the clone stays put."""
         jac = self._jac
         x_new = jac.propagate(x, gyro_b, accel_b, dt, self.g_n, t_new)
-        B = self._P_I
-        B[: IDX.dim, : IDX.dim] = P
-        return x_new, jac.JL @ B @ jac.JL.T  # J P J^T + L L^T in two products
+        self._P_top[...] = P
+        return x_new, jac.JL.dot(self._P_I).dot(self._JL_T)  # J P J^T + L L^T in two products
 
     def update(self, x: NavState, P: np.ndarray, m: MeasurementModel) -> tuple[NavState, np.ndarray, UpdateRecord]:
         """Chi-square gate, then K = P H^T S^-1, x [+] K r (Eq. 37) and Joseph-form P (Eq. 38)."""
@@ -87,8 +90,8 @@ class StateHelper:
         k = r.shape[0]
         if not (np.isfinite(r).all() and np.isfinite(H).all() and np.isfinite(R).all()):
             return x, P, rejected(m.sensor, m.t_s, "nan", k, m.gate)
-        PHt = P @ H.T
-        S = H @ PHt + R
+        PHt = P.dot(H.T)
+        S = H.dot(PHt) + R
         S = 0.5 * (S + S.T)
         try:
             S_inv = np.linalg.inv(S)
@@ -99,10 +102,10 @@ class StateHelper:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "singular", r, S, nis, m.gate)
         if not nis <= m.gate:
             return x, P, UpdateRecord(m.sensor, m.t_s, False, "chi2", r, S, nis, m.gate)
-        K = PHt @ S_inv
-        x_new = retract(x, K @ r)
-        IKH = _I - K @ H
-        P_new = IKH @ P @ IKH.T + K @ R @ K.T
+        K = PHt.dot(S_inv)
+        x_new = retract(x, K.dot(r))
+        IKH = _I - K.dot(H)
+        P_new = IKH.dot(P).dot(IKH.T) + K.dot(R).dot(K.T)
         return x_new, self.ensure_spd(P_new), UpdateRecord(m.sensor, m.t_s, True, "ok", r, S, nis, m.gate)
 
     def clone(self, x: NavState, P: np.ndarray) -> tuple[NavState, np.ndarray]:
