@@ -25,8 +25,8 @@ from sim_world.terrain import TerrainConfig
 
 _POLL_S = 0.5
 _PARENT_POLL_S = 0.2
-# Workers started here and not yet joined, with their queues and event: held so that an exception that
-# unwinds the consumer (Ctrl-C) cannot free them, which unlinks their semaphores while a worker may still be
+# Workers started here and not yet joined, with their queues, event and frame slots: held so that an exception
+# that unwinds the consumer (Ctrl-C) cannot free them, which unlinks their semaphores while a worker may still be
 # starting up and about to open them (it would fail with a traceback of its own).
 _LIVE: dict = {}
 
@@ -37,6 +37,7 @@ def _end_live_workers() -> None:
         proc.terminate()
     for proc in list(_LIVE):
         proc.join(timeout=2.0)
+        _LIVE[proc][-1].close(unlink=True)  # a stream never finished (Ctrl-C): its shared memory goes too
 
 
 class _FrameSlots:
@@ -48,7 +49,13 @@ class _FrameSlots:
 
     def __init__(self, shm: shared_memory.SharedMemory, cam_cfg: CameraConfig, n: int) -> None:
         self._shm = shm
-        self._pairs = np.ndarray((n, 2, cam_cfg.height_px, cam_cfg.width_px), np.uint8, buffer=shm.buf)
+        self._pairs: np.ndarray | None = np.ndarray(
+            (n, 2, cam_cfg.height_px, cam_cfg.width_px), np.uint8, buffer=shm.buf
+        )
+
+    @property
+    def name(self) -> str:
+        return self._shm.name
 
     @staticmethod
     def nbytes(cam_cfg: CameraConfig, n: int) -> int:
@@ -63,7 +70,10 @@ class _FrameSlots:
         return pair[0].copy(), pair[1].copy()
 
     def close(self, unlink: bool = False) -> None:
-        del self._pairs  # the view first: a block with a live view cannot be closed
+        """Detach (idempotent); ``unlink`` also frees the block (the consumer's side, once)."""
+        if self._pairs is None:
+            return
+        self._pairs = None  # the view first: a block with a live view cannot be closed
         self._shm.close()
         if unlink:
             self._shm.unlink()
@@ -166,23 +176,24 @@ def stream_frames(
     in_q, out_q, stop = ctx.Queue(), ctx.Queue(maxsize=queue_size), ctx.Event()
     in_q.cancel_join_thread()  # never wait at exit to hand the poses to a worker that is gone
     n_slots = queue_size + 2  # frames queued, the one the consumer copies out, the one the worker writes
-    shm = shared_memory.SharedMemory(create=True, size=_FrameSlots.nbytes(cam_cfg, n_slots))
-    args = (world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, clean_cache_dir, os.getpid(), shm.name, n_slots)
+    slots = _FrameSlots(
+        shared_memory.SharedMemory(create=True, size=_FrameSlots.nbytes(cam_cfg, n_slots)), cam_cfg, n_slots
+    )
+    args = (world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, clean_cache_dir, os.getpid(), slots.name, n_slots)
     proc = ctx.Process(target=_worker, args=args, name="stereo-render", daemon=True)
     # Small arguments (the poses follow through in_q) make start() quick; SIGINT, blocked meanwhile, is
     # inherited blocked by the worker, which then ignores it.
     mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         proc.start()
-        _LIVE[proc] = (in_q, out_q, stop)
+        _LIVE[proc] = (in_q, out_q, stop, slots)
     except BaseException:
-        shm.close()
-        shm.unlink()
+        slots.close(unlink=True)
         raise
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
     in_q.put((times_s, p_w, R_wb, v_w_m_s, omega_b_rad_s))
-    return _receive(proc, out_q, stop, times_s, calib, _FrameSlots(shm, cam_cfg, n_slots))
+    return _receive(proc, out_q, stop, times_s, calib, slots)
 
 
 def _receive(proc, out_q, stop, times_s: np.ndarray, calib, slots: _FrameSlots) -> Iterator[StereoFrame]:
