@@ -139,12 +139,15 @@ class VoFusionConfig:
     T_bc: tuple[Row4, Row4, Row4, Row4] | None = None
     clone_time_tol_s: float = field(default=1e-6, metadata={"range": _POS})
     # VO-scale state (beyond the paper; on, docs/tuning.md): the VO measures (1 + s) times the true
-    # translation, s a random walk from N(0, scale_sigma^2) with scale_random_walk_per_sqrt_s [1/sqrt(s)]. A
-    # stereo VO's scale error is common to the frames of a map (sub-pixel disparity bias, depth errors held
-    # fixed); GPS makes it observable, and through an outage it is carried over with a growing sigma.
+    # translation, s a random walk from N(0, scale_sigma^2). A stereo VO's scale error is common to the frames
+    # of a map (sub-pixel disparity bias, depth errors held fixed); GPS makes it observable, and through an
+    # outage it is carried over with a growing sigma. Its walk [1/sqrt(s)] is q0 + q1 h at the height h [m] above
+    # the nav origin (take-off): q0 scale_random_walk_per_sqrt_s, q1 scale_random_walk_per_sqrt_s_per_m, since
+    # a stereo map's relative depth error, and so its scale error, grows with the depth of the scene.
     scale_state: bool = True
     scale_sigma: float = field(default=0.02, metadata={"range": (1e-6, None)})
     scale_random_walk_per_sqrt_s: float = field(default=3e-4, metadata={"range": (0.0, None)})
+    scale_random_walk_per_sqrt_s_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
 
 
 @dataclass(frozen=True)

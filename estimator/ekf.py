@@ -23,7 +23,7 @@ from scipy.stats import chi2
 from estimator import alignment
 from estimator.config import EkfConfig
 from estimator.imu_gap import gap_counter, gap_noise
-from estimator.state import NavState
+from estimator.state import IDX, NavState
 from estimator.state_helper import StateHelper, rejected
 from estimator.updates import frames
 from estimator.updates.baro import BaroReference, baro_height_m, update_baro
@@ -82,6 +82,7 @@ class Ekf:
         self.helper = StateHelper(config.imu, *self._helper_args)
         self._baro_bias_sigma_m = b.bias_sigma_m if b.bias_state else 0.0
         self._vo_scale_sigma = v.scale_sigma if v.scale_state else 0.0
+        self._vo_scale_walk = (scale_rw, v.scale_random_walk_per_sqrt_s_per_m if v.scale_state else 0.0)
         self._gps_bias_sigma_m = gps_bias[0]
         self.counters: dict[str, int] = {}
         self.updates: list[UpdateRecord] = []  # final records (committed when their step leaves the buffer)
@@ -453,10 +454,20 @@ class Ekf:
             rec = rejected("vo", ev.t_s, "clone_mismatch", 6, self._gates["vo"])
             x = x._replace(T_vo=None)  # a missing link: the pseudo-absolute chain re-anchors at the next clone
         else:
+            P = self._vo_scale_walk_with_height(x, P, ev.t_s)
             pseudo = cfg.vo.vo_mode == "pseudo_absolute" and ev.t_s <= cfg.vo.pseudo_absolute_until_s
             update = update_vo_pseudo_absolute if pseudo else update_vo_relative
             x, P, rec = update(helper, x, P, R_b, p_b, cov_b, ev.t_s, self._gates["vo"])
         return (*helper.clone(x, P), rec)
+
+    def _vo_scale_walk_with_height(self, x: NavState, P: np.ndarray, t_s: float) -> np.ndarray:
+        """P with the VO-scale walk's height-dependent part added since the clone (``scale_walk_extra_var``)."""
+        q0, q1 = self._vo_scale_walk
+        if q1 == 0.0:
+            return P
+        P = P.copy()
+        P[IDX.s_vo, IDX.s_vo] += scale_walk_extra_var(q0, q1, -float(x.p_nb[2]), t_s - x.t_clone_s)
+        return P
 
     def _trim(self) -> None:
         """Drop (and commit) the steps that fell out of the ring buffer."""
@@ -474,6 +485,14 @@ class Ekf:
             if ev.record is not None:
                 self.updates.append(ev.record)
                 self.count(f"{ev.record.sensor}_{ev.record.reason}")
+
+
+def scale_walk_extra_var(q0: float, q1: float, height_m: float, dt_s: float) -> float:
+    """The VO-scale variance to add over ``dt_s`` at ``height_m`` above the nav origin (clamped at 0) beyond the
+    propagation's q0^2 dt: the rest of (q0 + q1 h)^2 dt. Lumped at the VO update, the only measurement of s: s
+    enters neither the dynamics nor the other updates, so where its variance grows in between changes nothing."""
+    q = q0 + q1 * max(0.0, height_m)
+    return (q * q - q0 * q0) * max(0.0, dt_s)
 
 
 def _relative_pose_problem(t_from: float, t_to: float, R: np.ndarray, p: np.ndarray, cov: np.ndarray) -> str | None:

@@ -4,10 +4,11 @@ too long, and carries the correction through an outage; off, it is inert."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from estimator.bench import matching_config
 from estimator.config import EkfConfig
-from estimator.ekf import Ekf
+from estimator.ekf import Ekf, scale_walk_extra_var
 from estimator.state import IDX
 from estimator.synthetic import SyntheticConfig, generate, position_error_n
 from measurements import ImuSample
@@ -43,3 +44,38 @@ def test_vo_scale_state_learns_the_scale_and_carries_it_through_an_outage() -> N
     assert abs(on.state.s_vo - SCALE_ERROR) < 3.0 * sig_on[-1] and sig_on[-1] < 0.01  # learnt while GPS was there
     h_off, h_on = (float(np.sqrt(np.mean(np.sum(e**2, axis=1)))) for e in (err_off, err_on))
     assert h_on < 0.5 * h_off  # the outage drift that the wrong scale caused is mostly gone
+
+
+def test_scale_walk_extra_variance_is_the_rest_of_the_height_dependent_walk() -> None:
+    q0, q1 = 3e-4, 3e-5
+    assert scale_walk_extra_var(q0, q1, 100.0, 0.1) == pytest.approx(((q0 + 100.0 * q1) ** 2 - q0**2) * 0.1)
+    assert scale_walk_extra_var(q0, q1, -5.0, 0.1) == 0.0  # below the take-off point: the walk at take-off
+    assert scale_walk_extra_var(q0, 0.0, 100.0, 0.1) == 0.0  # q1 = 0: the propagation's constant walk alone
+    assert scale_walk_extra_var(q0, q1, 100.0, -1e-9) == 0.0
+
+
+def _scale_sigmas(q1: float) -> tuple[np.ndarray, np.ndarray]:
+    """(height above the nav origin [m], sigma of s_vo) after each IMU sample of a synthetic flight up to 16 m."""
+    sc = SyntheticConfig(duration_s=60.0, seed=3)
+    vo = {
+        "scale_state": True,
+        "scale_sigma": 0.01,
+        "scale_random_walk_per_sqrt_s": 1e-3,
+        "scale_random_walk_per_sqrt_s_per_m": q1,
+    }
+    ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": vo})))
+    h, sig = [], []
+    for rec in generate(sc).records:
+        ekf.process(rec)
+        if isinstance(rec, ImuSample) and ekf.initialized:
+            h.append(-ekf.state.p_nb[2])
+            sig.append(np.sqrt(ekf.covariance[IDX.s_vo, IDX.s_vo][0, 0]))
+    return np.array(h), np.array(sig)
+
+
+def test_scale_walk_grows_with_height() -> None:
+    h, sig_flat = _scale_sigmas(0.0)
+    _, sig_height = _scale_sigmas(2e-4)  # at 10 m: 3x the walk at take-off
+    assert h.max() > 10.0
+    assert np.all(sig_height >= sig_flat - 1e-12)
+    assert sig_height[h > 10.0].mean() > 1.3 * sig_flat[h > 10.0].mean()
