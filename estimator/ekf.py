@@ -257,6 +257,9 @@ class Ekf:
             self._add_event("clone", rp.t_to_s, None)
             return
         R_b, p_b, cov_b = frames.conjugate(self._R_bc, self._t_bc, R, p, cov)  # Eq. 36
+        floor = self.config.vo.rotation_sigma_floor_rad
+        if floor > 0.0:
+            cov_b[3:, 3:] += floor * floor * np.eye(3)
         self._add_event("vo", rp.t_to_s, (R_b, p_b, cov_b, rp.t_from_s))
 
     def clone_at(self, t_s: float) -> None:

@@ -79,3 +79,17 @@ def test_scale_walk_grows_with_height() -> None:
     assert h.max() > 10.0
     assert np.all(sig_height >= sig_flat - 1e-12)
     assert sig_height[h > 10.0].mean() > 1.3 * sig_flat[h > 10.0].mean()
+
+
+def _first_vo_innovation_cov(floor_rad: float) -> np.ndarray:
+    sc = SyntheticConfig(duration_s=20.0, seed=4)
+    ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": {"rotation_sigma_floor_rad": floor_rad}})))
+    for rec in generate(sc).records:
+        ekf.process(rec)
+    ekf.flush()
+    return next(u.innovation_cov for u in ekf.updates if u.sensor == "vo" and u.accepted)
+
+
+def test_rotation_sigma_floor_adds_to_the_vo_rotation_covariance() -> None:
+    S0, S1 = _first_vo_innovation_cov(0.0), _first_vo_innovation_cov(1e-3)
+    np.testing.assert_allclose(S1 - S0, np.diag([0.0, 0.0, 0.0, 1e-6, 1e-6, 1e-6]), atol=1e-12)
