@@ -143,13 +143,15 @@ class VoFusionConfig:
     # of a map (sub-pixel disparity bias, depth errors held fixed); GPS makes it observable, and through an
     # outage it is carried over with a growing sigma. Its walk [1/sqrt(s)] is q0 + q1 h at the height h [m] above
     # the nav origin (take-off): q0 scale_random_walk_per_sqrt_s, q1 scale_random_walk_per_sqrt_s_per_m, since
-    # a stereo map's relative depth error, and so its scale error, grows with the depth of the scene.
+    # a stereo map's relative depth error, and so its scale error, grows with the depth of the scene (q1 off:
+    # measured in docs/tuning.md).
     scale_state: bool = True
     scale_sigma: float = field(default=0.02, metadata={"range": (1e-6, None)})
     scale_random_walk_per_sqrt_s: float = field(default=3e-4, metadata={"range": (0.0, None)})
     scale_random_walk_per_sqrt_s_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
     # Added in quadrature to each relative pose's rotation sigma per axis [rad] (beyond the paper; 0: the VO's own
-    # covariance): the VO's rotation drift, which its per-frame covariance does not state, left to the gyro.
+    # covariance): the VO's rotation drift, which its per-frame covariance does not state, left to the gyro (off:
+    # measured in docs/tuning.md).
     rotation_sigma_floor_rad: float = field(default=0.0, metadata={"range": (0.0, None)})
 
 
