@@ -104,7 +104,7 @@ def evaluate_gate(variants: Mapping[str, Mapping], gate: Gate) -> dict:
         other = _lookup(variants, gate.ratio_to, gate.window, gate.metric, gate.truth)
         value = None if other is None or other == 0.0 else value / other
     available = value is not None and math.isfinite(value)
-    passed = available and (value <= gate.threshold if gate.comparison == "max" else value >= gate.threshold)
+    passed = available and passes(value, gate.threshold, gate.comparison)
     result = {
         "variant": gate.variant,
         "window": gate.window,
@@ -126,16 +126,26 @@ def check_gates(variants: Mapping[str, Mapping], gates: Iterable[Gate]) -> list[
     return [evaluate_gate(variants, g) for g in gates]
 
 
-def format_gate(result: Mapping) -> str:
-    """``PASS ekf/gps_outage rmse_m.x = 3.1 <= 3.6`` or ``FAIL ... = 4.2, needs <= 3.6``."""
+def passes(value: float, threshold: float, comparison: str) -> bool:
+    """A gate's verdict on a value: ``comparison`` "max" passes at or under the threshold, "min" at or over."""
+    return value <= threshold if comparison == "max" else value >= threshold
+
+
+def gate_label(result: Mapping) -> str:
+    """``ekf/gps_outage rmse_m.x``: what a gate result measures (ratio, truth and statistic included)."""
     quantity = result["metric"] + (f" / {result['ratio_to']}" if result.get("ratio_to") else "")
     if result.get("truth", "true") != "true":
         quantity += f" [{result['truth']} truth]"
     if result.get("stat"):
         quantity = f"{result['stat']}({quantity})"
+    return f"{result['variant']}/{result['window']} {quantity}"
+
+
+def format_gate(result: Mapping) -> str:
+    """``PASS ekf/gps_outage rmse_m.x = 3.1 <= 3.6`` or ``FAIL ... = 4.2, needs <= 3.6``."""
     op = "<=" if result.get("comparison", "max") == "max" else ">="
     value = "n/a (not available)" if result["value"] is None else f"{result['value']:.4g}"
-    where = f"{result['variant']}/{result['window']} {quantity} = {value}"
+    where = f"{gate_label(result)} = {value}"
     if result["passed"]:
         return f"PASS {where} {op} {result['threshold']:.4g}"
     return f"FAIL {where}, needs {op} {result['threshold']:.4g}"

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import chi2
 
-from evaluation.gates import Gate, GateError, evaluate_gate, format_gate
+from evaluation.gates import Gate, GateError, evaluate_gate, format_gate, passes
 from evaluation.metrics import AXES
 from evaluation.metrics_json import read_metrics_json
 from evaluation.trajectory_io import GROUND_TRUTH_NAME, read_estimate, read_tum
@@ -95,7 +95,7 @@ def campaign_gates(setting: str, gates: Sequence[Gate], docs: Mapping[int, Mappi
                 per_seed[seed] = None
         vals = list(per_seed.values())
         value = None if not vals or any(v is None for v in vals) else statistic(vals, gate.stat)
-        ok = value is not None and (value <= gate.threshold if gate.comparison == "max" else value >= gate.threshold)
+        ok = value is not None and passes(value, gate.threshold, gate.comparison)
         result = {
             "setting": setting,
             "variant": gate.variant,

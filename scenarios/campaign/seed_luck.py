@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from evaluation.gates import gate_label, passes
 from measurements.cli import guarded
 from measurements.config import ConfigError
 from scenarios.campaign.aggregate import statistic
@@ -27,11 +28,6 @@ from scenarios.run import EXIT_OK, EXIT_USAGE, _Parser
 
 PROG = "python -m scenarios.campaign.seed_luck"
 MAX_SUBSETS = 20_000  # C(n, k) above this: a seeded random sample of the subsets
-
-
-def fails(value: float, threshold: float, comparison: str) -> bool:
-    """A gate's verdict on one value: ``comparison`` "max" passes at or under the threshold, "min" at or over."""
-    return not (value <= threshold if comparison == "max" else value >= threshold)
 
 
 def subset_failure_share(
@@ -46,12 +42,12 @@ def subset_failure_share(
     if len(subsets) > MAX_SUBSETS:
         rng = np.random.default_rng(0)
         subsets = [tuple(int(s) for s in rng.choice(seeds, size=k, replace=False)) for _ in range(MAX_SUBSETS)]
-    verdicts = [fails(statistic([per_seed[s] for s in sub], stat), threshold, comparison) for sub in subsets]
+    verdicts = [not passes(statistic([per_seed[s] for s in sub], stat), threshold, comparison) for sub in subsets]
     return float(np.mean(verdicts))
 
 
 def rows(campaign: Mapping, k: int, chosen: Sequence[int]) -> list[dict]:
-    """One row per gate whose every seed has a value: the gate's message head, its statistic over ``chosen``,
+    """One row per gate whose every seed has a value: what it measures (``gate_label``), its statistic over ``chosen``,
     the median and IQR over all seeds and ``subset_failure_share``."""
     out = []
     for g in campaign.get("gates", []):
@@ -64,7 +60,7 @@ def rows(campaign: Mapping, k: int, chosen: Sequence[int]) -> list[dict]:
         vals = list(per_seed.values())
         out.append(
             {
-                "gate": g["message"].split(" = ")[0].split("] ", 1)[-1].removeprefix("PASS ").removeprefix("FAIL "),
+                "gate": gate_label(g),
                 "setting": g.get("setting", ""),
                 "threshold": g["threshold"],
                 "comparison": g["comparison"],

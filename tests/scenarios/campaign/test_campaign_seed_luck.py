@@ -31,6 +31,10 @@ def test_many_seeds_are_sampled_reproducibly(monkeypatch) -> None:
 def _campaign(tmp_path) -> str:
     gate = {
         "setting": "base",
+        "variant": "ekf",
+        "window": "gps_outage",
+        "metric": "rmse_m.x",
+        "truth": "true",
         "threshold": 2.5,
         "comparison": "max",
         "stat": "median",
