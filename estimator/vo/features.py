@@ -24,7 +24,7 @@ def detect_grid(
     keypoints = cv2.FastFeatureDetector_create(threshold=fast_threshold, nonmaxSuppression=True).detect(image)
     if not keypoints:
         return np.zeros((0, 2))
-    uv = np.array([k.pt for k in keypoints])
+    uv = cv2.KeyPoint_convert(keypoints).astype(float)  # the float32 pixels of k.pt, without a tuple per corner
     response = np.array([k.response for k in keypoints])
     inside = (uv[:, 0] >= border_px) & (uv[:, 0] < w - border_px) & (uv[:, 1] >= border_px) & (uv[:, 1] < h - border_px)
     uv, response = uv[inside], response[inside]

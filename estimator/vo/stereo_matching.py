@@ -7,6 +7,7 @@ right image interpolated linearly (``subpixel="linear"``, the default) or by its
 from __future__ import annotations
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy import ndimage
 
 
@@ -41,16 +42,14 @@ def match_rows(
         return out
     idx = np.flatnonzero(ok)
     ui, vi, d_lo, d_hi = ui[idx], vi[idx], d_lo[idx], d_hi[idx]
-    offs = np.arange(-r, r + 1)
-    rows = (vi[:, None] + offs)[:, :, None]  # (M, P, 1)
-    L = left[rows, ui[:, None, None] + offs].reshape(len(idx), -1).astype(np.float32)
+    P = 2 * r + 1
+    L = sliding_window_view(left, (P, P))[vi - r, ui - r].reshape(len(idx), -1).astype(np.float32)
     Lz = L - L.mean(axis=1, keepdims=True)
     l_norm = np.linalg.norm(Lz, axis=1)
     n_d = int((d_hi - d_lo).max()) + 1
     d = d_lo[:, None] + np.arange(n_d)  # (M, D)
     valid_d = d <= d_hi[:, None]
-    cols = np.clip(ui[:, None, None] - d[:, :, None] + offs, 0, w - 1)  # (M, D, P)
-    Rp = right[rows[:, None, :, :], cols[:, :, None, :]].reshape(len(idx), n_d, -1).astype(np.float32)
+    Rp = _right_patches(right, ui, vi, d, r).reshape(len(idx), n_d, -1).astype(np.float32)
     Rz = Rp - Rp.mean(axis=2, keepdims=True)
     score = np.einsum("mdp,mp->md", Rz, Lz) / np.maximum(np.linalg.norm(Rz, axis=2) * l_norm[:, None], 1e-6)
     score[~valid_d] = -2.0
@@ -63,6 +62,20 @@ def match_rows(
     good &= np.abs(d_sub - d[m, best]) < 1.0
     out[idx[good]] = d_sub[good]
     return out
+
+
+def _right_patches(right: np.ndarray, ui: np.ndarray, vi: np.ndarray, d: np.ndarray, r: int) -> np.ndarray:
+    """(M, D, P, P) patches of the right image centred on (u - d, v) for the disparities d (M, D), columns clipped
+    to the image: right[v + i, clip(u - d + j)] for i, j in [-r, r].
+
+    Exact for the searched disparities (d >= -3 and u - d - r >= 1, as ``match_rows`` sets them), whose windows
+    start inside the image and end at most one column past it, read as the last column (the clip); windows
+    of other disparities (those past a feature's range, scored -2) are clamped into the image.
+    """
+    w, P = right.shape[1], 2 * r + 1
+    right_edge = np.concatenate([right, right[:, -1:]], axis=1)
+    x0 = np.clip(ui[:, None] - d - r, 0, w + 1 - P)
+    return sliding_window_view(right_edge, (P, P))[(vi - r)[:, None], x0]
 
 
 def _parabola(score: np.ndarray, best: np.ndarray) -> np.ndarray:
@@ -147,21 +160,40 @@ def _refine_linear(
     :func:`_refine_bspline`)."""
     w = left.shape[1]
     offs = np.arange(-r, r + 1)
+    P = len(offs)
     rows = vi[:, None, None] + offs[:, None]  # (M, P, 1)
-    L = left[rows, ui[:, None, None] + offs].astype(np.float32)
+    L = sliding_window_view(left, (P, P))[vi - r, ui - r].astype(np.float32)
     L = L - L.mean(axis=(1, 2), keepdims=True)
+    windows = sliding_window_view(right, (P, P + 1))
     for _ in range(iterations):
         x = ui[:, None, None] - d[:, None, None] + offs  # (M, 1, P) float columns in the right image
         x0 = np.clip(np.floor(x).astype(int), 0, w - 2)
         a = (x - x0).astype(np.float32)
-        R0 = right[rows, x0].astype(np.float32)
-        R1 = right[rows, x0 + 1].astype(np.float32)
+        R0, R1 = _row_pairs(right, windows, rows, x0)
         Rv = R0 + a * (R1 - R0)
         e = Rv - Rv.mean(axis=(1, 2), keepdims=True) - L
         g = R1 - R0
         step = np.sum(g * e, axis=(1, 2)) / np.maximum(np.sum(g * g, axis=(1, 2)), 1e-6)
         d = d + step  # dR/dd = -g, Gauss-Newton step on d is +sum(g e)/sum(g^2)
     return d
+
+
+def _row_pairs(
+    right: np.ndarray, windows: np.ndarray, rows: np.ndarray, x0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """float32 pixels right[rows, x0] and right[rows, x0 + 1], (M, P, P) each, for rows (M, P, 1) and columns x0
+    (M, 1, P): a (P, P + 1) window of ``windows`` (the right image's sliding windows) where x0 runs on by one
+    column, pixel by pixel where clipping at the image's edge breaks the run."""
+    P = x0.shape[2]
+    start = x0[:, 0, 0]
+    run = (x0[:, 0, :] == start[:, None] + np.arange(P)).all(axis=1)
+    R01 = windows[rows[run, 0, 0], start[run]].astype(np.float32)
+    if run.all():
+        return R01[..., :P], R01[..., 1:]
+    R0, R1 = np.empty((2, len(start), P, P), np.float32)
+    R0[run], R1[run] = R01[..., :P], R01[..., 1:]
+    R0[~run], R1[~run] = right[rows[~run], x0[~run]], right[rows[~run], x0[~run] + 1]
+    return R0, R1
 
 
 SUBPIXEL = {"linear": _refine_linear, "bspline": _refine_bspline}  # VoConfig.subpixel

@@ -2,9 +2,10 @@
 
 import cv2
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 
 from estimator.vo.features import detect_grid
-from estimator.vo.stereo_matching import match_rows
+from estimator.vo.stereo_matching import _right_patches, _row_pairs, match_rows
 from estimator.vo.synthetic import ground_texture
 
 
@@ -55,3 +56,39 @@ def test_subpixel_disparity_is_unbiased_across_fractions() -> None:
         biased.append(np.nanmean(lin) - d_true)
         assert np.std(d[found]) < 0.05
     assert max(np.abs(biased)) > 0.005  # the linear refinement's pull, which the test is there to catch
+
+
+def test_right_patches_equal_the_clipped_pixel_gather() -> None:
+    """The sliding-window gather of ``match_rows`` reads what right[v + i, clip(u - d + j)] reads, for every
+    searched disparity: windows that end one column past the right edge (d down to -3) included."""
+    rng = np.random.default_rng(4)
+    h, w, r = 40, 60, 3
+    right = rng.integers(0, 256, (h, w), dtype=np.uint8)
+    ui = np.array([r, 10, 30, w - r - 3, w - r - 3, w - r - 4])
+    vi = rng.integers(r, h - r, len(ui))
+    d = np.stack([np.arange(-3, 9)] * len(ui))
+    searched = ui[:, None] - d - r >= 1
+    offs = np.arange(-r, r + 1)
+    cols = np.clip(ui[:, None, None] - d[:, :, None] + offs, 0, w - 1)
+    expected = right[(vi[:, None] + offs)[:, None, :, None], cols[:, :, None, :]]
+    got = _right_patches(right, ui, vi, d, r)
+    assert searched.sum() > 30 and (ui[:, None] - d + r >= w)[searched].any()  # the clipped column is exercised
+    np.testing.assert_array_equal(got[searched], expected[searched])
+
+
+def test_row_pairs_equal_the_pixel_gather_at_the_edges() -> None:
+    """The refinement's windowed gather, and its per-pixel path where clipping breaks a run of columns."""
+    rng = np.random.default_rng(5)
+    h, w, r = 40, 60, 3
+    P = 2 * r + 1
+    right = rng.integers(0, 256, (h, w), dtype=np.uint8)
+    vi = rng.integers(r, h - r, 9)
+    x = rng.uniform(-6.0, w + 3.0, 9)
+    x[:3] = [-2.5, 20.25, w - 4.5]
+    x0 = np.clip(np.floor(x[:, None, None] + np.arange(-r, r + 1)).astype(int), 0, w - 2)  # (M, 1, P)
+    rows = vi[:, None, None] + np.arange(-r, r + 1)[:, None]
+    R0, R1 = _row_pairs(right, sliding_window_view(right, (P, P + 1)), rows, x0)
+    broken = (x0[:, 0, :] != x0[:, 0, :1] + np.arange(P)).any(axis=1)
+    assert broken.any() and not broken.all()
+    np.testing.assert_array_equal(R0, right[rows, x0].astype(np.float32))
+    np.testing.assert_array_equal(R1, right[rows, x0 + 1].astype(np.float32))
