@@ -149,10 +149,12 @@ class VoFusionConfig:
     scale_sigma: float = field(default=0.02, metadata={"range": (1e-6, None)})
     scale_random_walk_per_sqrt_s: float = field(default=3e-4, metadata={"range": (0.0, None)})
     scale_random_walk_per_sqrt_s_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
-    # Added in quadrature to each relative pose's rotation sigma per axis [rad] (beyond the paper; 0: the VO's own
+    # Added in quadrature to each relative pose's rotation sigma [rad] (beyond the paper; 0: the VO's own
     # covariance): the VO's rotation drift, which its per-frame covariance does not state, left to the gyro (off:
-    # measured in docs/tuning.md).
+    # measured in docs/tuning.md). About every axis ("all"), or about the nav frame's vertical only ("heading":
+    # roll and pitch, which gravity makes observable, stay the VO's).
     rotation_sigma_floor_rad: float = field(default=0.0, metadata={"range": (0.0, None)})
+    rotation_sigma_floor_axes: Literal["all", "heading"] = "all"
 
 
 @dataclass(frozen=True)

@@ -259,7 +259,9 @@ class Ekf:
         R_b, p_b, cov_b = frames.conjugate(self._R_bc, self._t_bc, R, p, cov)  # Eq. 36
         floor = self.config.vo.rotation_sigma_floor_rad
         if floor > 0.0:
-            cov_b[3:, 3:] += floor * floor * np.eye(3)
+            # about the nav vertical: its direction in body axes, R_nb^T e_z, at the newest state (a frame apart)
+            u = self._x.R_nb[2] if self.config.vo.rotation_sigma_floor_axes == "heading" else None
+            cov_b[3:, 3:] += floor * floor * (np.eye(3) if u is None else np.outer(u, u))
         self._add_event("vo", rp.t_to_s, (R_b, p_b, cov_b, rp.t_from_s))
 
     def clone_at(self, t_s: float) -> None:

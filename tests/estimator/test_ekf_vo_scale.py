@@ -11,7 +11,7 @@ from estimator.config import EkfConfig
 from estimator.ekf import Ekf, scale_walk_extra_var
 from estimator.state import IDX
 from estimator.synthetic import SyntheticConfig, generate, position_error_n
-from measurements import ImuSample
+from measurements import ImuSample, RelativePose
 from measurements.config import load, merge, to_dict
 
 SCALE_ERROR = 0.03  # the VO's translations are 3 % too long
@@ -81,15 +81,30 @@ def test_scale_walk_grows_with_height() -> None:
     assert sig_height[h > 10.0].mean() > 1.3 * sig_flat[h > 10.0].mean()
 
 
-def _first_vo_innovation_cov(floor_rad: float) -> np.ndarray:
+def _first_vo_innovation_cov(floor_rad: float, axes: str = "all") -> np.ndarray:
     sc = SyntheticConfig(duration_s=20.0, seed=4)
-    ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": {"rotation_sigma_floor_rad": floor_rad}})))
+    vo = {"rotation_sigma_floor_rad": floor_rad, "rotation_sigma_floor_axes": axes}
+    ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": vo})))
+    R_nb_at: dict[float, np.ndarray] = {}  # the attitude each relative pose's heading floor is taken at
     for rec in generate(sc).records:
+        if isinstance(rec, RelativePose) and ekf.initialized:
+            R_nb_at[rec.t_to_s] = ekf.state.R_nb.copy()
         ekf.process(rec)
     ekf.flush()
-    return next(u.innovation_cov for u in ekf.updates if u.sensor == "vo" and u.accepted)
+    first = next(u for u in ekf.updates if u.sensor == "vo" and u.accepted)
+    return first.innovation_cov, R_nb_at[first.t_s]
 
 
 def test_rotation_sigma_floor_adds_to_the_vo_rotation_covariance() -> None:
-    S0, S1 = _first_vo_innovation_cov(0.0), _first_vo_innovation_cov(1e-3)
+    (S0, _), (S1, _) = _first_vo_innovation_cov(0.0), _first_vo_innovation_cov(1e-3)
     np.testing.assert_allclose(S1 - S0, np.diag([0.0, 0.0, 0.0, 1e-6, 1e-6, 1e-6]), atol=1e-12)
+
+
+def test_heading_floor_adds_only_about_the_vertical() -> None:
+    """Rank one, along the nav frame's down axis in body coordinates: roll and pitch keep the VO's sigma."""
+    (S0, _), (S1, R_nb) = _first_vo_innovation_cov(0.0), _first_vo_innovation_cov(1e-3, "heading")
+    dS = S1 - S0
+    u = R_nb[2]
+    np.testing.assert_allclose(dS[:3], 0.0, atol=1e-12)
+    np.testing.assert_allclose(dS[3:, 3:], 1e-6 * np.outer(u, u), atol=1e-9 * 1e-3)
+    assert abs(u[2]) > 0.9  # near level: the floor sits mostly on the body z axis
