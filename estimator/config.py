@@ -151,9 +151,11 @@ class VoFusionConfig:
     scale_random_walk_per_sqrt_s_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
     # Added in quadrature to each relative pose's rotation sigma [rad] (beyond the paper; 0: the VO's own
     # covariance): the VO's rotation drift, which its per-frame covariance does not state, left to the gyro (off:
-    # measured in docs/tuning.md). About every axis ("all"), or about the nav frame's vertical only ("heading":
-    # roll and pitch, which gravity makes observable, stay the VO's).
+    # measured in docs/tuning.md). The floor is f0 + f1 h at the height h [m] above the nav origin (as the scale
+    # walk's), f0 rotation_sigma_floor_rad, f1 rotation_sigma_floor_rad_per_m; about every axis ("all"), or about
+    # the nav frame's vertical only ("heading": roll and pitch, which gravity makes observable, stay the VO's).
     rotation_sigma_floor_rad: float = field(default=0.0, metadata={"range": (0.0, None)})
+    rotation_sigma_floor_rad_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
     rotation_sigma_floor_axes: Literal["all", "heading"] = "all"
 
 

@@ -21,7 +21,7 @@ import numpy as np
 from scipy.stats import chi2
 
 from estimator import alignment
-from estimator.config import EkfConfig
+from estimator.config import EkfConfig, VoFusionConfig
 from estimator.imu_gap import gap_counter, gap_noise
 from estimator.state import IDX, NavState
 from estimator.state_helper import StateHelper, rejected
@@ -257,11 +257,9 @@ class Ekf:
             self._add_event("clone", rp.t_to_s, None)
             return
         R_b, p_b, cov_b = frames.conjugate(self._R_bc, self._t_bc, R, p, cov)  # Eq. 36
-        floor = self.config.vo.rotation_sigma_floor_rad
-        if floor > 0.0:
-            # about the nav vertical: its direction in body axes, R_nb^T e_z, at the newest state (a frame apart)
-            u = self._x.R_nb[2] if self.config.vo.rotation_sigma_floor_axes == "heading" else None
-            cov_b[3:, 3:] += floor * floor * (np.eye(3) if u is None else np.outer(u, u))
+        floor_cov = rotation_floor_cov(self.config.vo, self._x.R_nb, self._x.p_nb)  # the newest state: a frame apart
+        if floor_cov is not None:
+            cov_b[3:, 3:] += floor_cov
         self._add_event("vo", rp.t_to_s, (R_b, p_b, cov_b, rp.t_from_s))
 
     def clone_at(self, t_s: float) -> None:
@@ -490,6 +488,16 @@ class Ekf:
             if ev.record is not None:
                 self.updates.append(ev.record)
                 self.count(f"{ev.record.sensor}_{ev.record.reason}")
+
+
+def rotation_floor_cov(cfg: VoFusionConfig, R_nb: np.ndarray, p_nb: np.ndarray) -> np.ndarray | None:
+    """(3, 3) covariance in body axes added to a relative pose's rotation (``VoFusionConfig``'s rotation floor), None
+    where the floor is 0: sigma = f0 + f1 h at the height h = -p_nb[2] above the nav origin (clamped at 0), times
+    I ("all") or u u^T with u = R_nb^T e_z, the nav vertical in body axes ("heading")."""
+    sigma = cfg.rotation_sigma_floor_rad + cfg.rotation_sigma_floor_rad_per_m * max(0.0, -float(p_nb[2]))
+    if sigma <= 0.0:
+        return None
+    return sigma * sigma * (np.eye(3) if cfg.rotation_sigma_floor_axes == "all" else np.outer(R_nb[2], R_nb[2]))
 
 
 def scale_walk_extra_var(q0: float, q1: float, height_m: float, dt_s: float) -> float:

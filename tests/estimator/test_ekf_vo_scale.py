@@ -3,15 +3,17 @@ too long, and carries the correction through an outage; off, it is inert."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from estimator.bench import matching_config
-from estimator.config import EkfConfig
-from estimator.ekf import Ekf, scale_walk_extra_var
+from estimator.config import EkfConfig, VoFusionConfig
+from estimator.ekf import Ekf, rotation_floor_cov, scale_walk_extra_var
 from estimator.state import IDX
 from estimator.synthetic import SyntheticConfig, generate, position_error_n
-from measurements import ImuSample, RelativePose
+from measurements import ImuSample, RelativePose, so3
 from measurements.config import load, merge, to_dict
 
 SCALE_ERROR = 0.03  # the VO's translations are 3 % too long
@@ -81,7 +83,8 @@ def test_scale_walk_grows_with_height() -> None:
     assert sig_height[h > 10.0].mean() > 1.3 * sig_flat[h > 10.0].mean()
 
 
-def _first_vo_innovation_cov(floor_rad: float, axes: str = "all") -> np.ndarray:
+def _first_vo_innovation_cov(floor_rad: float, axes: str = "all") -> tuple[np.ndarray, np.ndarray]:
+    """Innovation covariance of the first accepted VO update, and the attitude its floor was taken at."""
     sc = SyntheticConfig(duration_s=20.0, seed=4)
     vo = {"rotation_sigma_floor_rad": floor_rad, "rotation_sigma_floor_axes": axes}
     ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": vo})))
@@ -108,3 +111,17 @@ def test_heading_floor_adds_only_about_the_vertical() -> None:
     np.testing.assert_allclose(dS[:3], 0.0, atol=1e-12)
     np.testing.assert_allclose(dS[3:, 3:], 1e-6 * np.outer(u, u), atol=1e-9 * 1e-3)
     assert abs(u[2]) > 0.9  # near level: the floor sits mostly on the body z axis
+
+
+def test_rotation_floor_cov_formula() -> None:
+    """f0 + f1 h, h clamped at the nav origin; about every axis, or rank one about the nav vertical."""
+    R_nb = so3.exp(np.array([0.3, -0.2, 1.1]))
+    cfg = VoFusionConfig(rotation_sigma_floor_rad=2e-4, rotation_sigma_floor_rad_per_m=1e-5)
+    assert rotation_floor_cov(VoFusionConfig(), R_nb, np.zeros(3)) is None
+    np.testing.assert_allclose(rotation_floor_cov(cfg, R_nb, np.array([1.0, 2.0, 5.0])), 4e-8 * np.eye(3))
+    np.testing.assert_allclose(rotation_floor_cov(cfg, R_nb, np.array([0.0, 0.0, -50.0])), 7e-4**2 * np.eye(3))
+    heading = replace(cfg, rotation_sigma_floor_axes="heading")
+    C = rotation_floor_cov(heading, R_nb, np.array([0.0, 0.0, -50.0]))
+    u = R_nb.T @ np.array([0.0, 0.0, 1.0])
+    np.testing.assert_allclose(C, 7e-4**2 * np.outer(u, u))
+    np.testing.assert_allclose(C @ np.cross(u, [1.0, 0.0, 0.0]), 0.0, atol=1e-20)  # nothing about a level axis
