@@ -257,7 +257,8 @@ class Ekf:
             self._add_event("clone", rp.t_to_s, None)
             return
         R_b, p_b, cov_b = frames.conjugate(self._R_bc, self._t_bc, R, p, cov)  # Eq. 36
-        floor_cov = rotation_floor_cov(self.config.vo, self._x.R_nb, self._x.p_nb)  # the newest state: a frame apart
+        x = self._x  # the newest state: a frame apart from the relative pose's end
+        floor_cov = rotation_floor_cov(self.config.vo, x.R_nb, -float(x.p_nb[2]))
         if floor_cov is not None:
             cov_b[3:, 3:] += floor_cov
         self._add_event("vo", rp.t_to_s, (R_b, p_b, cov_b, rp.t_from_s))
@@ -490,11 +491,17 @@ class Ekf:
                 self.count(f"{ev.record.sensor}_{ev.record.reason}")
 
 
-def rotation_floor_cov(cfg: VoFusionConfig, R_nb: np.ndarray, p_nb: np.ndarray) -> np.ndarray | None:
+def growing_with_height(at_origin: float, per_m: float, height_m: float) -> float:
+    """``at_origin + per_m h``, h the height above the nav origin clamped at 0: the VO-scale walk's and the VO
+    rotation floor's model (a stereo map's errors grow with the depth of the scene)."""
+    return at_origin + per_m * max(0.0, height_m)
+
+
+def rotation_floor_cov(cfg: VoFusionConfig, R_nb: np.ndarray, height_m: float) -> np.ndarray | None:
     """(3, 3) covariance in body axes added to a relative pose's rotation (``VoFusionConfig``'s rotation floor), None
-    where the floor is 0: sigma = f0 + f1 h at the height h = -p_nb[2] above the nav origin (clamped at 0), times
+    where the floor is 0: sigma = f0 + f1 h at ``height_m`` above the nav origin (``growing_with_height``), times
     I ("all") or u u^T with u = R_nb^T e_z, the nav vertical in body axes ("heading")."""
-    sigma = cfg.rotation_sigma_floor_rad + cfg.rotation_sigma_floor_rad_per_m * max(0.0, -float(p_nb[2]))
+    sigma = growing_with_height(cfg.rotation_sigma_floor_rad, cfg.rotation_sigma_floor_rad_per_m, height_m)
     if sigma <= 0.0:
         return None
     return sigma * sigma * (np.eye(3) if cfg.rotation_sigma_floor_axes == "all" else np.outer(R_nb[2], R_nb[2]))
@@ -504,7 +511,7 @@ def scale_walk_extra_var(q0: float, q1: float, height_m: float, dt_s: float) -> 
     """The VO-scale variance to add over ``dt_s`` at ``height_m`` above the nav origin (clamped at 0) beyond the
     propagation's q0^2 dt: the rest of (q0 + q1 h)^2 dt. Lumped at the VO update, the only measurement of s: s
     enters neither the dynamics nor the other updates, so where its variance grows in between changes nothing."""
-    q = q0 + q1 * max(0.0, height_m)
+    q = growing_with_height(q0, q1, height_m)
     return (q * q - q0 * q0) * max(0.0, dt_s)
 
 

@@ -117,11 +117,11 @@ def test_rotation_floor_cov_formula() -> None:
     """f0 + f1 h, h clamped at the nav origin; about every axis, or rank one about the nav vertical."""
     R_nb = so3.exp(np.array([0.3, -0.2, 1.1]))
     cfg = VoFusionConfig(rotation_sigma_floor_rad=2e-4, rotation_sigma_floor_rad_per_m=1e-5)
-    assert rotation_floor_cov(VoFusionConfig(), R_nb, np.zeros(3)) is None
-    np.testing.assert_allclose(rotation_floor_cov(cfg, R_nb, np.array([1.0, 2.0, 5.0])), 4e-8 * np.eye(3))
-    np.testing.assert_allclose(rotation_floor_cov(cfg, R_nb, np.array([0.0, 0.0, -50.0])), 7e-4**2 * np.eye(3))
+    assert rotation_floor_cov(VoFusionConfig(), R_nb, 0.0) is None
+    np.testing.assert_allclose(rotation_floor_cov(cfg, R_nb, -5.0), 4e-8 * np.eye(3))
+    np.testing.assert_allclose(rotation_floor_cov(cfg, R_nb, 50.0), 7e-4**2 * np.eye(3))
     heading = replace(cfg, rotation_sigma_floor_axes="heading")
-    C = rotation_floor_cov(heading, R_nb, np.array([0.0, 0.0, -50.0]))
+    C = rotation_floor_cov(heading, R_nb, 50.0)
     u = R_nb.T @ np.array([0.0, 0.0, 1.0])
     np.testing.assert_allclose(C, 7e-4**2 * np.outer(u, u))
     np.testing.assert_allclose(C @ np.cross(u, [1.0, 0.0, 0.0]), 0.0, atol=1e-20)  # nothing about a level axis
