@@ -1,7 +1,8 @@
 """Simulate (or take from the cache), estimate with every variant, score, report: one scenario run.
 
 The variants that need images share one rendering pass: a worker process renders the frames (second
-core) and a fan-out hands each frame to every VO variant, each in its own thread.
+core) and a fan-out hands each frame to every VO variant, each in its own thread. The variants without
+frames run meanwhile in a child process (``scenarios.child_variants``), off the VO threads' interpreter lock.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from measurements.euroc.calibration import read_calibration
 from measurements.euroc.dataset import Dataset, DatasetError, read_dataset
 from measurements.paths import check_name, inside
 from measurements.variants import KINDS
+from scenarios.child_variants import ChildVariants
 from scenarios.cost import cpu_s
 from scenarios.external import ExternalVariant, ExternalVariantError, run_external
 from scenarios.spec import Scenario, gps_outages
@@ -104,10 +106,13 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
     external = [e for e in scenario.external if options.variants is None or e.name in options.variants]
     variants = tuple(v for v in variants if v not in {e.name for e in scenario.external})
     t = time.perf_counter()
-    results = _run_variants(scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0)
+    results, child_cpu_s = _run_variants(
+        scenario, ds, est_cfg, variants, options.progress, RRD_FRAME_EVERY if options.rerun else 0
+    )
     stage["estimation_s"] = time.perf_counter() - t
-    stage["estimation_cpu_s"] = cpu_s(children=False) - own1  # every VO and EKF thread, the frame hand-over
-    stage["render_worker_cpu_s"] = cpu_s(own=False) - worker1  # the worker process (joined by now)
+    # every VO and EKF thread, the frame hand-over, and the child process of the variants without frames
+    stage["estimation_cpu_s"] = cpu_s(children=False) - own1 + child_cpu_s
+    stage["render_worker_cpu_s"] = cpu_s(own=False) - worker1 - child_cpu_s  # the worker process (joined by now)
     ext_tracks, ext_errors = _run_external(scenario, ds, external, out_dir, options.progress)
     if external:
         stage["external_s"] = time.perf_counter() - t - stage["estimation_s"]
@@ -164,7 +169,9 @@ def _finite_fixes(ds: Dataset) -> list:
 
 def _run_variants(
     scenario: Scenario, ds: Dataset, est_cfg, variants: tuple[str, ...], progress: bool, keep_frames_every: int
-) -> dict[str, VariantResult]:
+) -> tuple[dict[str, VariantResult], float]:
+    """Every built-in variant's result by name, and the CPU seconds of the child process that ran the variants
+    without frames (0 when they ran here)."""
     results: dict[str, VariantResult] = {}
     frame_variants = [v for v in variants if KINDS[v].frames]
     threads: list[threading.Thread] = []
@@ -187,14 +194,20 @@ def _run_variants(
             th = threading.Thread(target=work, name=f"variant-{name}", daemon=True)
             th.start()
             threads.append(th)
-    for name in variants:
-        if not KINDS[name].frames:
+    plain = tuple(v for v in variants if not KINDS[v].frames)
+    child_cpu_s = 0.0
+    if threads and plain:  # beside the VO threads: in a child process, off their interpreter lock
+        with ChildVariants(plain, ds.root, est_cfg, scenario.vo) as child:
+            plain_results, child_cpu_s = child.result()
+        results.update(plain_results)
+    else:
+        for name in plain:
             results[name] = run_variant(name, ds, est_cfg, scenario.vo, None)
     for th in threads:
         th.join()
     if errors:
         raise errors[0]
-    return {name: results[name] for name in variants}
+    return {name: results[name] for name in variants}, child_cpu_s
 
 
 def _run_external(
