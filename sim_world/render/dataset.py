@@ -73,10 +73,23 @@ def read_frame(mav0: str | Path, t_s: float, calib: StereoCalibration) -> Stereo
     return StereoFrame(t_s=t_s, left=left, right=right, calib=calib)
 
 
+_RENDER_DIR = Path(__file__).parent
+# Modules of sim_world/render/ that do not shape a clean image: the noise added on reading (sensor.py), moving
+# frames between processes (stream.py), and the command-line tools. A change to them keeps the cache.
+_NOT_CLEAN_IMAGE = frozenset({"sensor.py", "stream.py", "bench.py", "snapshot.py"})
+
+
+def clean_image_sources() -> list[Path]:
+    """The source files whose code a clean image depends on, in a fixed order: every module of
+    sim_world/render/ but ``_NOT_CLEAN_IMAGE``, and the terrain and random streams it draws."""
+    render = [p for p in sorted(_RENDER_DIR.glob("*.py")) if p.name not in _NOT_CLEAN_IMAGE]
+    return [*render, _RENDER_DIR.parent / "terrain.py", _RENDER_DIR.parent / "rng.py"]
+
+
 class CleanFrameCache:
-    """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain, the renderer's source
-    code and the pose, so that runs that differ only in seed or estimator settings render each pose once;
-    noise is added on reading.
+    """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain, the code that draws
+    them (:func:`clean_image_sources`) and the pose, so that runs that differ only in seed or estimator settings
+    render each pose once; noise is added on reading.
 
     A pair is stored as one uncompressed ``.npy`` (H, 2W) uint8 array: twice the disk of a level-1 PNG, but
     about 15x cheaper to read and 6x or more cheaper to write, which every seed of a campaign pays for each
@@ -91,7 +104,7 @@ class CleanFrameCache:
         world.pop("cache_dir")
         terrain = to_dict(renderer.terrain_cfg)
         h = hashlib.sha256(json.dumps([world, geometry, terrain], sort_keys=True).encode())
-        for src in sorted(Path(__file__).parent.glob("*.py")):  # a change to how images are made renders anew
+        for src in clean_image_sources():  # a change to how clean images are made renders anew
             h.update(src.read_bytes())
         self.dir = Path(root) / h.hexdigest()[:16]
         self._shape = (renderer.cam_cfg.height_px, 2 * renderer.cam_cfg.width_px)

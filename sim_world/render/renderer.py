@@ -21,7 +21,8 @@ from measurements.so3 import quat_xyzw_from_R
 from sim_world.render.calibration import make_calibration
 from sim_world.render.config import CameraConfig, RenderWorldConfig
 from sim_world.render.gl import create_context
-from sim_world.render.sensor import SkyFill, expose, frame_rng
+from sim_world.render.sensor import expose, frame_rng
+from sim_world.render.sky import SkyFill
 from sim_world.render.terrain_mesh import box_sphere
 from sim_world.render.world import GROUP_HIDDEN, GROUP_VISIBLE, ZFAR_M, ZNEAR_M, build_world
 from sim_world.terrain import Terrain

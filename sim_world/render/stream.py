@@ -83,7 +83,7 @@ class RenderWorkerError(RuntimeError):
     """The render worker failed; the message carries its traceback."""
 
 
-def _exit_when_orphaned(parent_pid: int) -> None:
+def exit_when_orphaned(parent_pid: int) -> None:
     """Watchdog thread of the worker: end the process as soon as its parent is gone (even SIGKILLed), so that
     no renderer (and, with it, no multiprocessing resource tracker) outlives the run."""
     while os.getppid() == parent_pid:
@@ -97,7 +97,7 @@ def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir,
     # is dropped here too.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    threading.Thread(target=_exit_when_orphaned, args=(parent_pid,), name="orphan-watch", daemon=True).start()
+    threading.Thread(target=exit_when_orphaned, args=(parent_pid,), name="orphan-watch", daemon=True).start()
     times_s, p_w, R_wb, v_w, omega_b = in_q.get()
     try:
         from sim_world.render.gl import configure_backend

@@ -50,8 +50,9 @@ def test_ctrl_c_while_rendering(tmp_path) -> None:
         while not any("spawn_main" in c for _, c in _children(p.pid)) and time.monotonic() < deadline:
             assert p.poll() is None, p.communicate()
             time.sleep(0.1)
+        time.sleep(1.0)  # the worker is starting up or rendering, the variants without frames running
         kids = [pid for pid, _ in _children(p.pid)]
-        time.sleep(1.0)  # the worker is starting up or rendering
+        assert sum("spawn_main" in c for _, c in _children(p.pid)) == 2  # the render worker, the variants' process
         t = time.monotonic()
         os.killpg(p.pid, signal.SIGINT)  # as a terminal does: the whole process group
         _, err = p.communicate(timeout=30)

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from sim_world.render.config import CameraConfig, RenderWorldConfig
-from sim_world.render.sensor import SkyFill, expose, frame_rng, unit_noise
+from sim_world.render.sensor import expose, frame_rng, unit_noise
+from sim_world.render.sky import SkyFill
 
 
 def test_unit_noise_is_white_gaussian_and_repeats_with_its_generator():

@@ -9,7 +9,8 @@ import yaml
 from conftest import R_wb_heading
 
 from sim_world.render import CameraConfig, GLUnavailableError, RenderWorldConfig, StereoRenderer
-from sim_world.render.dataset import CleanFrameCache, read_frame, write_frames
+from sim_world.render import dataset as frame_dataset
+from sim_world.render.dataset import CleanFrameCache, clean_image_sources, read_frame, write_frames
 from sim_world.render.stream import stream_frames
 
 pytestmark = pytest.mark.render
@@ -127,6 +128,20 @@ def test_clean_cache_reuses_renders_across_seeds(small_renderer, terrain, tmp_pa
     finally:
         small_renderer.seed = seed
     assert len(list(cache.dir.glob("*.npy"))) == 1 and c.left.tobytes() != a.left.tobytes()
+
+
+def test_clean_cache_key_covers_the_code_that_draws_and_not_the_noise(small_renderer, tmp_path, monkeypatch):
+    names = {p.name for p in clean_image_sources()}
+    assert {"renderer.py", "sky.py", "world.py", "objects.py", "texture.py", "terrain_mesh.py"} <= names
+    assert {"terrain.py", "rng.py"} <= names and all(p.is_file() for p in clean_image_sources())
+    assert not names & {"sensor.py", "stream.py"}  # noise and plumbing: a change keeps every user's cache
+    extra = tmp_path / "drawing.py"
+    extra.write_text("a = 1\n")
+    monkeypatch.setattr(frame_dataset, "clean_image_sources", lambda: [extra])
+    before = CleanFrameCache(small_renderer, tmp_path).dir
+    assert CleanFrameCache(small_renderer, tmp_path).dir == before
+    extra.write_text("a = 2\n")
+    assert CleanFrameCache(small_renderer, tmp_path).dir != before
 
 
 def test_clean_cache_renders_a_damaged_pair_again(small_renderer, tmp_path):
