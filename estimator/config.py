@@ -157,6 +157,11 @@ class VoFusionConfig:
     rotation_sigma_floor_rad: float = field(default=0.0, metadata={"range": (0.0, None)})
     rotation_sigma_floor_rad_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
     rotation_sigma_floor_axes: Literal["all", "heading"] = "all"
+    # The relative pose's translation covariance is multiplied by this (its cross terms with the rotation by the
+    # square root, so it stays positive semi-definite; beyond the paper; 1: the VO's own): the VO's correlated
+    # translation error over windows of seconds, which its per-frame covariance does not state (issue 11 Sec. 2;
+    # measured in docs/tuning.md).
+    translation_cov_scale: float = field(default=1.0, metadata={"range": (1.0, None)})
 
 
 @dataclass(frozen=True)

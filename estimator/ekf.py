@@ -261,6 +261,7 @@ class Ekf:
         floor_cov = rotation_floor_cov(self.config.vo, x.R_nb, -float(x.p_nb[2]))
         if floor_cov is not None:
             cov_b[3:, 3:] += floor_cov
+        cov_b = scaled_translation_cov(cov_b, self.config.vo.translation_cov_scale)
         self._add_event("vo", rp.t_to_s, (R_b, p_b, cov_b, rp.t_from_s))
 
     def clone_at(self, t_s: float) -> None:
@@ -505,6 +506,16 @@ def rotation_floor_cov(cfg: VoFusionConfig, R_nb: np.ndarray, height_m: float) -
     if sigma <= 0.0:
         return None
     return sigma * sigma * (np.eye(3) if cfg.rotation_sigma_floor_axes == "all" else np.outer(R_nb[2], R_nb[2]))
+
+
+def scaled_translation_cov(cov_b: np.ndarray, k: float) -> np.ndarray:
+    """D cov_b D with D = diag(sqrt(k) I3, I3): a (translation, rotation) covariance whose translation block is k
+    times ``cov_b``'s and whose cross terms are sqrt(k) times (``VoFusionConfig.translation_cov_scale``); ``cov_b``
+    itself where k is 1."""
+    if k == 1.0:
+        return cov_b
+    d = np.concatenate([np.full(3, np.sqrt(k)), np.ones(3)])
+    return cov_b * np.outer(d, d)
 
 
 def scale_walk_extra_var(q0: float, q1: float, height_m: float, dt_s: float) -> float:

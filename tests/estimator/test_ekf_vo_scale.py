@@ -10,7 +10,7 @@ import pytest
 
 from estimator.bench import matching_config
 from estimator.config import EkfConfig, VoFusionConfig
-from estimator.ekf import Ekf, rotation_floor_cov, scale_walk_extra_var
+from estimator.ekf import Ekf, rotation_floor_cov, scale_walk_extra_var, scaled_translation_cov
 from estimator.state import IDX
 from estimator.synthetic import SyntheticConfig, generate, position_error_n
 from measurements import ImuSample, RelativePose, so3
@@ -83,10 +83,16 @@ def test_scale_walk_grows_with_height() -> None:
     assert sig_height[h > 10.0].mean() > 1.3 * sig_flat[h > 10.0].mean()
 
 
-def _first_vo_innovation_cov(floor_rad: float, axes: str = "all") -> tuple[np.ndarray, np.ndarray]:
+def _first_vo_innovation_cov(
+    floor_rad: float, axes: str = "all", translation_cov_scale: float = 1.0
+) -> tuple[np.ndarray, np.ndarray]:
     """Innovation covariance of the first accepted VO update, and the attitude its floor was taken at."""
     sc = SyntheticConfig(duration_s=20.0, seed=4)
-    vo = {"rotation_sigma_floor_rad": floor_rad, "rotation_sigma_floor_axes": axes}
+    vo = {
+        "rotation_sigma_floor_rad": floor_rad,
+        "rotation_sigma_floor_axes": axes,
+        "translation_cov_scale": translation_cov_scale,
+    }
     ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": vo})))
     R_nb_at: dict[float, np.ndarray] = {}  # the attitude each relative pose's heading floor is taken at
     for rec in generate(sc).records:
@@ -125,3 +131,27 @@ def test_rotation_floor_cov_formula() -> None:
     u = R_nb.T @ np.array([0.0, 0.0, 1.0])
     np.testing.assert_allclose(C, 7e-4**2 * np.outer(u, u))
     np.testing.assert_allclose(C @ np.cross(u, [1.0, 0.0, 0.0]), 0.0, atol=1e-20)  # nothing about a level axis
+
+
+def test_translation_cov_scale_scales_the_vo_translation_covariance() -> None:
+    """k times the translation block, sqrt(k) times its cross terms, the rotation block untouched: the
+    differences to k = 1 at k = 4 and k = 9 are (3, 1, 0) and (8, 2, 0) times the same blocks."""
+    S1, _ = _first_vo_innovation_cov(0.0)
+    (S4, _), (S9, _) = (
+        _first_vo_innovation_cov(0.0, translation_cov_scale=4.0),
+        _first_vo_innovation_cov(0.0, translation_cov_scale=9.0),
+    )
+    d4, d9 = S4 - S1, S9 - S1
+    assert np.all(np.linalg.eigvalsh(d4[:3, :3]) > 0.0)
+    np.testing.assert_allclose(d9[:3, :3], 8.0 / 3.0 * d4[:3, :3], rtol=1e-9)
+    np.testing.assert_allclose(d9[:3, 3:], 2.0 * d4[:3, 3:], rtol=1e-9, atol=1e-18)
+    np.testing.assert_allclose(d4[3:, 3:], 0.0, atol=1e-15)
+
+
+def test_scaled_translation_cov_formula() -> None:
+    """D C D, D = diag(sqrt(k) I3, I3); the same array at k = 1."""
+    A = np.random.default_rng(3).normal(size=(6, 6))
+    C = A @ A.T
+    assert scaled_translation_cov(C, 1.0) is C
+    D = np.diag([2.0, 2.0, 2.0, 1.0, 1.0, 1.0])
+    np.testing.assert_allclose(scaled_translation_cov(C, 4.0), D @ C @ D)
