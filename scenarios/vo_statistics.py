@@ -16,6 +16,7 @@ rotation drift rate, their white (per-pose) part removed.
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -57,12 +58,19 @@ def true_camera_poses(ds: Dataset, T_bc: np.ndarray, t_s: np.ndarray) -> np.ndar
     return T
 
 
+def true_relative_poses(ds: Dataset, T_bc: np.ndarray, poses: list[RelativePose]) -> tuple[np.ndarray, np.ndarray]:
+    """(T_c0c1 (n, 4, 4), T_wc1 (n, 4, 4)): the true relative left-camera pose of each of ``poses`` and the true
+    camera pose at its end, from the dataset's ground truth (camera ``T_bc`` in the body)."""
+    T0 = true_camera_poses(ds, T_bc, np.array([p.t_from_s for p in poses]))
+    T1 = true_camera_poses(ds, T_bc, np.array([p.t_to_s for p in poses]))
+    return np.linalg.inv(T0) @ T1, T1
+
+
 def pose_errors(ds: Dataset, T_bc: np.ndarray, poses: list[RelativePose]) -> PoseErrors:
     """The errors of ``poses`` against the dataset's ground truth (camera ``T_bc`` in the body)."""
     t0 = np.array([p.t_from_s for p in poses])
     t1 = np.array([p.t_to_s for p in poses])
-    T0, T1 = true_camera_poses(ds, T_bc, t0), true_camera_poses(ds, T_bc, t1)
-    T_rel = np.linalg.inv(T0) @ T1
+    T_rel, T1 = true_relative_poses(ds, T_bc, poses)
     p_true = T_rel[:, :3, 3]
     step = np.linalg.norm(p_true, axis=1)
     u = p_true / np.maximum(step, 1e-9)[:, None]
@@ -185,6 +193,78 @@ def band_summary(e: PoseErrors, window_s: float = 10.0) -> list[str]:
     return lines
 
 
+WINDOW_FRAMES = (1, 10, 100, 300)  # issue 11 Sec. 2: windowed consistency from one frame to about 30 s
+
+
+def compose_jacobians(T_a: np.ndarray, T_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(J_a, J_b): the first-order change of T_a T_b (translation, right rotation error, as ``RelativePose.cov``)
+    with the errors of T_a and T_b: p = p_a + R_a p_b gives d_p = d_p_a - R_a [p_b]x d_th_a + R_a d_p_b, and
+    R_a Exp(d_th_a) R_b Exp(d_th_b) = R_a R_b Exp(R_b^T d_th_a + d_th_b)."""
+    R_a, R_b, p_b = T_a[:3, :3], T_b[:3, :3], T_b[:3, 3]
+    J_a, J_b = np.eye(6), np.eye(6)
+    J_a[:3, 3:] = -R_a @ so3.skew(p_b)
+    J_a[3:, 3:] = R_b.T
+    J_b[:3, :3] = R_a
+    return J_a, J_b
+
+
+@dataclass(frozen=True)
+class WindowNees:
+    """The mean NEES over ``count`` non-overlapping windows of ``frames`` chained relative poses: the accumulated
+    pose against the truth, under the covariance the stream states, propagated as if the poses were independent
+    (what a per-frame fusion assumes); translation and rotation have 3 degrees of freedom each."""
+
+    frames: int
+    count: int
+    translation: float
+    rotation: float
+    band: tuple[float, float]  # 95 % band of the mean of `count` chi-square(3) values
+
+
+def _as_matrix(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T
+
+
+def windowed_nees(
+    T_true: np.ndarray, poses: list[RelativePose], frames: tuple[int, ...] = WINDOW_FRAMES
+) -> list[WindowNees]:
+    """Windowed consistency of ``poses`` whose true relative poses are ``T_true`` (n, 4, 4): per window length
+    in ``frames``, the poses are cut into chains (each starting where the previous one ended) and each chain
+    into windows of that many poses. Window lengths with no complete window are left out."""
+    from scipy.stats import chi2
+
+    breaks = [0] + [k for k in range(1, len(poses)) if poses[k].t_from_s != poses[k - 1].t_to_s] + [len(poses)]
+    out = []
+    for n in frames:
+        nees = []
+        for a, b in itertools.pairwise(breaks):
+            for start in range(a, b - n + 1, n):
+                T_m, T_t, C = np.eye(4), np.eye(4), np.zeros((6, 6))
+                for k in range(start, start + n):
+                    T_k = _as_matrix(poses[k].R_c0c1, poses[k].p_c0c1_m)
+                    J_a, J_b = compose_jacobians(T_m, T_k)
+                    C = J_a @ C @ J_a.T + J_b @ poses[k].cov @ J_b.T
+                    T_m, T_t = T_m @ T_k, T_t @ T_true[k]
+                e_p, e_r = T_m[:3, 3] - T_t[:3, 3], so3.log(T_t[:3, :3].T @ T_m[:3, :3])
+                nees.append((e_p @ np.linalg.solve(C[:3, :3], e_p), e_r @ np.linalg.solve(C[3:, 3:], e_r)))
+        if nees:
+            lo, hi = chi2.ppf([0.025, 0.975], 3 * len(nees)) / len(nees)
+            mean_p, mean_r = np.mean(nees, axis=0)
+            out.append(WindowNees(n, len(nees), float(mean_p), float(mean_r), (float(lo), float(hi))))
+    return out
+
+
+def nees_summary(rows: list[WindowNees]) -> list[str]:
+    """One line per window length of ``windowed_nees``."""
+    lines = ["windowed NEES of the accumulated relative pose (consistent: 3, 3 degrees of freedom each):"]
+    for w in rows:
+        lines.append(f"  {w.frames:4d} frames: {w.count} windows, translation {w.translation:.2f}, rotation "
+                     f"{w.rotation:.2f}, 95 % band [{w.band[0]:.2f}, {w.band[1]:.2f}]")  # fmt: skip
+    return lines
+
+
 PROG = "python -m scenarios.vo_statistics"
 
 
@@ -242,7 +322,9 @@ def _main(argv: list[str] | None) -> int:
         meta = {"sensor_type": "relative_pose", "frame": "left camera", "source": source}
         write_relative_poses(args.save, SAVED_FOLDER, poses, meta)
     print(f"{scenario.name} seed {scenario.sim.seed} {args.variant}: {len(poses)} relative poses")
-    print("\n".join(band_summary(pose_errors(ds, np.asarray(cfg.vo.T_bc), poses))))
+    T_bc = np.asarray(cfg.vo.T_bc)
+    print("\n".join(band_summary(pose_errors(ds, T_bc, poses))))
+    print("\n".join(nees_summary(windowed_nees(true_relative_poses(ds, T_bc, poses)[0], poses))))
     return EXIT_OK
 
 
