@@ -10,7 +10,8 @@ scale error s = u . (p - p_true) / |p_true| along the true direction u, rotation
 second of span, and the stated per-frame sigmas. Printed: the stated translation sigma as floor + slope x
 height above take-off; per height band, the stated sigmas, the scale error of 10 s windows (% of distance)
 and first-order Gauss-Markov fits (sigma, correlation time) of the window means of the scale error and of the
-rotation drift rate, their white (per-pose) part removed.
+rotation drift rate, their white (per-pose) part removed; and the windowed NEES of the accumulated relative
+pose over 1, 10, 100 and 300 consecutive frames against its composed stated covariance (issue 11 Sec. 2).
 """
 
 from __future__ import annotations
