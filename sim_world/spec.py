@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+import mujoco
+
 from measurements.config import ConfigError, load, to_dict
 from measurements.paths import check_folder_under, check_name
 from sim_world.mission import MissionConfig, load_mission
@@ -73,8 +75,9 @@ class SimSpec:
 
 
 def _digest(data: dict[str, Any]) -> str:
-    """sha256 of ``data`` and of the simulator's source code, 16 hex digits."""
-    h = hashlib.sha256(json.dumps(data, sort_keys=True).encode())
+    """sha256 of ``data``, of the simulator's source code and of MuJoCo's version (4.2.0 flies a slightly other
+    flight than 4.1.0 from the same code), 16 hex digits."""
+    h = hashlib.sha256(json.dumps([data, mujoco.__version__], sort_keys=True).encode())
     h.update(_simulator_source())
     return h.hexdigest()[:16]
 

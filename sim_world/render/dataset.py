@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 import cv2
+import mujoco
 import numpy as np
 import yaml
 
@@ -88,8 +89,8 @@ def clean_image_sources() -> list[Path]:
 
 class CleanFrameCache:
     """Noise-free renders on disk, keyed by the world, the camera geometry, the terrain, the code that draws
-    them (:func:`clean_image_sources`) and the pose, so that runs that differ only in seed or estimator settings
-    render each pose once; noise is added on reading.
+    them (:func:`clean_image_sources`), MuJoCo's version and the pose, so that runs that differ only in seed or
+    estimator settings render each pose once; noise is added on reading.
 
     A pair is stored as one uncompressed ``.npy`` (H, 2W) uint8 array: twice the disk of a level-1 PNG, but
     about 15x cheaper to read and 6x or more cheaper to write, which every seed of a campaign pays for each
@@ -103,7 +104,8 @@ class CleanFrameCache:
         world = to_dict(renderer.world_cfg)
         world.pop("cache_dir")
         terrain = to_dict(renderer.terrain_cfg)
-        h = hashlib.sha256(json.dumps([world, geometry, terrain], sort_keys=True).encode())
+        # MuJoCo's version too: 4.2.0 draws other pixels than 4.1.0 from the same code and poses
+        h = hashlib.sha256(json.dumps([world, geometry, terrain, mujoco.__version__], sort_keys=True).encode())
         for src in clean_image_sources():  # a change to how clean images are made renders anew
             h.update(src.read_bytes())
         self.dir = Path(root) / h.hexdigest()[:16]

@@ -144,6 +144,12 @@ def test_clean_cache_key_covers_the_code_that_draws_and_not_the_noise(small_rend
     assert CleanFrameCache(small_renderer, tmp_path).dir != before
 
 
+def test_clean_cache_key_covers_the_mujoco_version(small_renderer, tmp_path, monkeypatch):
+    before = CleanFrameCache(small_renderer, tmp_path).dir
+    monkeypatch.setattr(frame_dataset.mujoco, "__version__", "0.0.0")  # another MuJoCo draws other pixels
+    assert CleanFrameCache(small_renderer, tmp_path).dir != before
+
+
 def test_clean_cache_renders_a_damaged_pair_again(small_renderer, tmp_path):
     cache = CleanFrameCache(small_renderer, tmp_path)
     a = cache.frame(0.1, P_W[1], R_WB[1])
