@@ -104,7 +104,7 @@ class CleanFrameCache:
         world = to_dict(renderer.world_cfg)
         world.pop("cache_dir")
         terrain = to_dict(renderer.terrain_cfg)
-        # MuJoCo's version too: 4.2.0 draws other pixels than 4.1.0 from the same code and poses
+        # MuJoCo's version too: another MuJoCo may draw other pixels from the same code and poses
         h = hashlib.sha256(json.dumps([world, geometry, terrain, mujoco.__version__], sort_keys=True).encode())
         for src in clean_image_sources():  # a change to how clean images are made renders anew
             h.update(src.read_bytes())
