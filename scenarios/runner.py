@@ -31,6 +31,7 @@ from measurements.variants import KINDS
 from scenarios.child_variants import ChildVariants
 from scenarios.cost import cpu_s
 from scenarios.external import ExternalVariant, ExternalVariantError, run_external
+from scenarios.software import software_versions
 from scenarios.spec import Scenario, gps_outages
 from scenarios.streams import FanOut
 from scenarios.variants import VariantResult, run_variant
@@ -155,6 +156,7 @@ def _run(scenario: Scenario, options: RunOptions, out_dir: Path) -> RunResult:
         extra={
             "nav_origin_fix_error_m": [round(float(v), 3) for v in origin_error_m],
             "controller_tracking": ds.sensor_yaml.get("state_groundtruth_estimate0", {}).get("controller_tracking"),
+            "versions": software_versions(),
         },
         stages_s=stage,
         variant_errors=ext_errors,

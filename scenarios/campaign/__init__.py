@@ -4,7 +4,8 @@
 (:mod:`scenarios.campaign.__main__`). Every run is an ordinary run folder under ``OUT/runs/<setting>/seed_<n>/``;
 ``OUT/campaign.json`` and ``OUT/report.md`` summarise them (:func:`run_campaign`). ``campaign.json`` holds the
 figures (``results``, ``nees``, ``gates``, ``passed``: the same whichever backend ran the jobs, in whatever
-order, resumed or not) and, apart, ``cost`` (CPU and wall seconds per run: the machine's, not the code's).
+order, resumed or not) and, apart, ``cost`` (CPU and wall seconds per run: the machine's, not the code's)
+and ``versions`` (the libraries the runs were made with, part of every run's key).
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ def run_campaign(
         log(f"  {o['setting']} seed {o['seed']}: {status} ({o.get('cpu_s', 0):.0f} CPU-s)")
     doc = summarise(plan, out_dir, outcomes)
     doc["cost"] = _cost(plan, outcomes, time.perf_counter() - wall0, backend, n_jobs)
+    doc["versions"] = dict(plan.jobs[0].versions) if plan.jobs else {}
     atomic_write_text(out_dir / "campaign.json", json.dumps(doc, indent=2, allow_nan=False) + "\n")
     write_campaign_report(out_dir / "report.md", doc, _plots(plan, out_dir, doc))
     return doc

@@ -21,6 +21,7 @@ from measurements.config import ConfigError
 from measurements.io import atomic_write_text
 from scenarios.campaign.plan import Job
 from scenarios.cost import cpu_s
+from scenarios.software import version_mismatch
 from sim_world.export import ensure_dataset
 
 JOB_FILE = "job.json"
@@ -59,6 +60,8 @@ def run_job(job: Job) -> dict:
     try:
         from scenarios.runner import RunOptions, run_scenario
 
+        if mismatch := version_mismatch(dict(job.versions)):
+            raise RuntimeError(f"this node runs {mismatch}: install the campaign's versions here")
         shutil.rmtree(tmp, ignore_errors=True)
         result = run_scenario(
             job.scenario(), RunOptions(out_dir=tmp, variants=job.variants, progress=False, cache_root=job.cache_root)

@@ -23,6 +23,7 @@ import yaml
 from measurements.config import ConfigError
 from measurements.variants import NAMES
 from scenarios.registry import find_scenario, read_scenario_file
+from scenarios.software import software_versions
 from scenarios.spec import Scenario, scenario_from_dict
 
 BASE_SETTING = "base"
@@ -54,14 +55,16 @@ class Job:
     run_dir: Path
     cache_root: Path
     cwd: str
+    versions: tuple[tuple[str, str], ...] = ()  # the driver's software_versions(): a Ray node must match them
 
     @property
     def key(self) -> str:
-        """What makes the run: a finished run folder with another key is run again. Gates are not part of it (they
-        judge a run, they do not make it: a campaign resumed with new gates re-judges its medians without running
-        again); nor are the presets and the code, so after a change of either, start a new campaign folder."""
+        """What makes the run: a finished run folder with another key is run again. The libraries' versions are
+        part of it (another MuJoCo flies another flight). Gates are not (they judge a run, they do not make it: a
+        campaign resumed with new gates re-judges its medians without running again); nor are the presets and the
+        code, so after a change of either, start a new campaign folder."""
         data = {k: v for k, v in self.data.items() if k != "gates"}
-        blob = json.dumps([data, self.seed, self.variants], sort_keys=True, default=str)
+        blob = json.dumps([data, self.seed, self.variants, self.versions], sort_keys=True, default=str)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
     def scenario(self) -> Scenario:
@@ -169,6 +172,7 @@ def make_plan(
         if bad or not variants:
             raise ConfigError(f"--variants: {bad or variants!r} not allowed; allowed: {', '.join(NAMES)}")
     settings = settings_grid(sweeps)
+    versions = tuple(sorted(software_versions().items()))
     jobs, scenarios = [], {}
     for setting in settings:
         data = base
@@ -183,8 +187,7 @@ def make_plan(
         scenarios[setting.id] = scenario
         for seed in seeds:
             run_dir = (Path(out_dir) / "runs" / setting.id / f"seed_{seed}").absolute()
-            jobs.append(
-                Job(setting, seed, data, str(path), variants, run_dir, Path(cache_root).absolute(), os.getcwd())
-            )
+            cache = Path(cache_root).absolute()
+            jobs.append(Job(setting, seed, data, str(path), variants, run_dir, cache, os.getcwd(), versions))
     chosen = variants or next(iter(scenarios.values())).variants
     return Plan(next(iter(scenarios.values())).name, seeds, settings, tuple(chosen), tuple(jobs), scenarios)

@@ -8,6 +8,7 @@ import pytest
 
 from measurements.config import ConfigError
 from scenarios.campaign.plan import make_plan, parse_seeds, parse_sweep, set_dotted, settings_grid
+from scenarios.software import software_versions
 
 
 @pytest.mark.parametrize(
@@ -54,6 +55,8 @@ def test_plan_validates_every_setting_and_shares_clean_renders(tmp_path) -> None
     regated = dataclasses.replace(job, data={**job.data, "gates": []})
     assert regated.key == job.key  # new gates re-judge a finished run, they do not run it again
     assert dataclasses.replace(job, data={**job.data, "seed": 99}).key != job.key
+    assert dict(job.versions) == software_versions()  # another MuJoCo flies another flight: run it again
+    assert dataclasses.replace(job, versions=(("mujoco", "0.0.1"),)).key != job.key
     assert all(j.data["images"] == "cache" for j in plan.jobs)  # seeds differ in noise only: render once
     assert [j.scenario().vo.reprojection_weight for j in plan.jobs] == [0.5, 0.5, 0.9, 0.9]
     assert plan.jobs[0].run_dir == (tmp_path / "runs" / "vo.reprojection_weight=0.5" / "seed_1").absolute()

@@ -3,6 +3,7 @@ while the others go on, resume after a kill, and same seed same bytes under a se
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
 import subprocess
@@ -16,6 +17,7 @@ from scenarios.campaign.__main__ import main
 from scenarios.campaign.execute import run_job
 from scenarios.campaign.plan import make_plan
 from scenarios.run import EXIT_GATE_FAILED, EXIT_OK, EXIT_USAGE
+from scenarios.software import software_versions
 
 CHEAP = """name: cheap
 mission: {preset: ci_low_altitude}
@@ -102,6 +104,16 @@ def test_same_seed_same_bytes_under_a_second_busy_process(tmp_path) -> None:
         assert (a / f).read_bytes() == (b / f).read_bytes(), f
     docs = [json.loads((d / "metrics.json").read_text()) for d in (a, b)]
     assert without_timing(docs[0]) == without_timing(docs[1])
+    assert docs[0]["versions"] == software_versions()
+
+
+def test_a_job_under_other_library_versions_fails_with_the_difference_named(tmp_path) -> None:
+    """A Ray node with another MuJoCo would fly another flight: its job fails, saying so, and nothing is written."""
+    job = make_plan(str(_scenario(tmp_path)), (5,), [], None, tmp_path / "out", tmp_path / "cache").jobs[0]
+    other = dataclasses.replace(job, versions=tuple(sorted({**software_versions(), "mujoco": "0.0.1"}.items())))
+    out = run_job(other)
+    assert out["status"] == "failed" and "mujoco" in out["error"] and "0.0.1" in out["error"], out
+    assert not job.run_dir.exists()
 
 
 def test_campaign_gate_failure_is_exit_1(tmp_path) -> None:
