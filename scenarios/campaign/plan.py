@@ -173,6 +173,7 @@ def make_plan(
             raise ConfigError(f"--variants: {bad or variants!r} not allowed; allowed: {', '.join(NAMES)}")
     settings = settings_grid(sweeps)
     versions = tuple(sorted(software_versions().items()))
+    cache = Path(cache_root).absolute()
     jobs, scenarios = [], {}
     for setting in settings:
         data = base
@@ -187,7 +188,6 @@ def make_plan(
         scenarios[setting.id] = scenario
         for seed in seeds:
             run_dir = (Path(out_dir) / "runs" / setting.id / f"seed_{seed}").absolute()
-            cache = Path(cache_root).absolute()
             jobs.append(Job(setting, seed, data, str(path), variants, run_dir, cache, os.getcwd(), versions))
     chosen = variants or next(iter(scenarios.values())).variants
     return Plan(next(iter(scenarios.values())).name, seeds, settings, tuple(chosen), tuple(jobs), scenarios)
