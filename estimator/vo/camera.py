@@ -85,6 +85,20 @@ def residual_jacobian_pose(cam: StereoCamera, P_c: np.ndarray) -> np.ndarray:
     return np.concatenate([D @ skew_P, -D], axis=2)
 
 
+def pixel_noise_cov(sigma_px: float, sigma_d_px: float | None = None) -> np.ndarray:
+    """(3, 3) covariance of one (u_l, v_l, u_r) observation's pixel noise.
+
+    ``sigma_d_px`` None: three independent rows of ``sigma_px`` (KLT accuracy), so the disparity u_l - u_r is
+    taken as sqrt(2) sigma_px. Otherwise u_r = u_l - d with the stereo matcher's own disparity sigma: the right
+    row shares the left row's error and adds sigma_d_px^2 (a disparity far more precise than the track).
+    """
+    S = sigma_px**2 * np.eye(3)
+    if sigma_d_px is not None:
+        S[0, 2] = S[2, 0] = sigma_px**2
+        S[2, 2] += sigma_d_px**2
+    return S
+
+
 def residual_whitening(S: np.ndarray, has_right: np.ndarray, floor_var: float) -> np.ndarray:
     """(N, 3, 3) L^-1 with L L^T = S, the (u_l, v_l, u_r) residual covariances; where the right match is
     missing (``has_right`` False) the u_r row is decoupled and zeroed, so it contributes nothing.

@@ -10,7 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose, residual_whitening
+from estimator.vo.camera import (
+    StereoCamera,
+    pixel_noise_cov,
+    residual_jacobian_point,
+    residual_jacobian_pose,
+    residual_whitening,
+)
 
 
 def refine_points(
@@ -25,26 +31,29 @@ def refine_points(
     huber_k: float,
     iterations: int,
     pose_cov: np.ndarray | None = None,
+    sigma_d_px: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Gauss-Newton on N points from M observations.
 
     ``point_index`` (M,) which point each observation sees; ``R_cm`` (M, 3, 3), ``t_cm`` (M, 3) the
     observing keyframe's camera-from-map pose; ``obs`` (M, 3) measured (u_l, v_l, u_r); ``has_right`` (M,);
     ``pose_cov`` optional (M, 6, 6) covariance of each observing pose (Eq. 14 chart): held fixed, the pose
-    error is propagated into that observation's noise through the Eq. 13 Jacobian.
+    error is propagated into that observation's noise through the Eq. 13 Jacobian; ``sigma_d_px`` the stereo
+    matcher's disparity sigma (``pixel_noise_cov``; None: independent rows of ``sigma_px``).
     Returns refined points (N, 3), their covariances (N, 3, 3) (inverse of J^T W J) and an (N,) mask of
     points whose solve was well-conditioned and stayed in front of every observing camera.
     """
     n = len(P_m)
     P = P_m.copy()
     ok = np.ones(n, dtype=bool)
-    S = np.broadcast_to(sigma_px**2 * np.eye(3), (len(obs), 3, 3)).copy()
+    S_px = pixel_noise_cov(sigma_px, sigma_d_px)
+    S = np.broadcast_to(S_px, (len(obs), 3, 3)).copy()
     if pose_cov is not None:
         P_c0 = np.einsum("mij,mj->mi", R_cm, P[point_index]) + t_cm
         P_c0[:, 2] = np.maximum(P_c0[:, 2], 0.1)
         J_X = residual_jacobian_pose(cam, P_c0)
         S += J_X @ pose_cov @ np.transpose(J_X, (0, 2, 1))
-    L_inv = residual_whitening(S, has_right, sigma_px**2)
+    L_inv = residual_whitening(S, has_right, float(np.linalg.eigvalsh(S_px)[0]))
     H = np.zeros((n, 3, 3))
     for _ in range(max(iterations, 1)):
         P_c = np.einsum("mij,mj->mi", R_cm, P[point_index]) + t_cm

@@ -52,8 +52,16 @@ class LongRangeStereoVO:
         self.frames = 0
         self.mode = "stereo"
         self.timings_s: dict[str, float] = defaultdict(float)
+        # the u_r row's noise (``camera.pixel_noise_cov``): the matcher's disparity sigma, or independent rows
+        self._sigma_d_rows = c.stereo_sigma_d_px if c.right_row_noise == "disparity" else None
         self._params = TrackingParams(
-            c.sigma_px, c.huber_k, c.reprojection_weight, c.lm_iterations, c.min_variance_factor, c.prior_in_estimate
+            c.sigma_px,
+            c.huber_k,
+            c.reprojection_weight,
+            c.lm_iterations,
+            c.min_variance_factor,
+            c.prior_in_estimate,
+            self._sigma_d_rows,
         )
         self._lost = False
         self._prev_left: np.ndarray | None = None
@@ -373,7 +381,7 @@ class LongRangeStereoVO:
         pose_cov = np.concatenate([m.anchor_cov_X[s], np.broadcast_to(cov_X, (len(s), 6, 6))])
         P, cov, good = refine_points(
             cam, P_new, np.tile(np.arange(len(s)), 2), R_cm, t_cm, two_obs, np.ones(2 * len(s), dtype=bool),
-            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov,
+            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows,
         )  # fmt: skip
         s = s[good]
         m.P_m[s], m.cov_m[s], m.is_map[s] = P[good], cov[good], True
@@ -402,7 +410,7 @@ class LongRangeStereoVO:
         P, cov, good = refine_points(
             cam, m.P_m[slots_used], index, np.concatenate(R_cm)[use], np.concatenate(t_cm)[use],
             np.concatenate(obs)[use], np.concatenate(has_right)[use], c.sigma_px, c.huber_k, c.ba_iterations,
-            np.concatenate(pose_cov)[use],
+            np.concatenate(pose_cov)[use], self._sigma_d_rows,
         )  # fmt: skip
         s = slots_used[good]
         m.P_m[s], m.cov_m[s] = P[good], cov[good]

@@ -2,9 +2,11 @@
 
 Levenberg-Marquardt on the Eq. 14 chart of the camera-from-map pose, vectorised over features.
 Each feature contributes the three stereo reprojection rows of Eq. 12 (left u, v and right u; the right
-row is dropped where the stereo match failed), whitened by sigma_px and, where the map point carries a
-covariance, by that covariance mapped into pixels (a deviation from Eq. 8 that lets not-yet-converged
-long-range points constrain rotation without corrupting translation). A Huber kernel bounds outliers.
+row is dropped where the stereo match failed), whitened by the pixel noise (``camera.pixel_noise_cov``: three
+independent rows of sigma_px, or the right row as the left's error plus the matcher's disparity sigma) and, where
+the map point carries a covariance, by that covariance mapped into pixels (a deviation from Eq. 8 that lets
+not-yet-converged long-range points constrain rotation without corrupting translation). A Huber kernel bounds
+outliers.
 
 The IMU prior (Sec. 3.5) always starts the optimiser and guides matching (the caller predicts the features
 from it). By default it does not enter the estimate: the returned pose and its covariance are vision-only,
@@ -20,7 +22,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose, residual_whitening
+from estimator.vo.camera import (
+    StereoCamera,
+    pixel_noise_cov,
+    residual_jacobian_point,
+    residual_jacobian_pose,
+    residual_whitening,
+)
 from measurements import so3
 
 _MIN_DEPTH_M = 0.1
@@ -54,6 +62,7 @@ class TrackingParams:
     max_iterations: int
     min_variance_factor: float
     prior_in_estimate: bool = False  # Eq. 8's blend (ablation); False: vision-only estimate
+    sigma_d_px: float | None = None  # the matcher's disparity sigma (``pixel_noise_cov``); None: independent rows
 
 
 def apply_update(R: np.ndarray, t: np.ndarray, dX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -75,16 +84,19 @@ def whitening(
     has_right: np.ndarray,
     sigma_px: float,
     cov_P_m: np.ndarray | None,
+    sigma_d_px: float | None = None,
 ) -> np.ndarray:
-    """(N, 3, 3) L^-1 with L L^T = sigma_px^2 I + J_P cov_P J_P^T; rows of missing right matches zeroed."""
+    """(N, 3, 3) L^-1 with L L^T = S_px + J_P cov_P J_P^T (S_px: ``pixel_noise_cov``); rows of missing right
+    matches zeroed."""
     n = P_c.shape[0]
-    S = np.broadcast_to(sigma_px**2 * np.eye(3), (n, 3, 3)).copy()
+    S_px = pixel_noise_cov(sigma_px, sigma_d_px)
+    S = np.broadcast_to(S_px, (n, 3, 3)).copy()
     if cov_P_m is not None:
         P_c = P_c.copy()
         P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
         J = residual_jacobian_point(cam, P_c, R_cm)
         S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
-    return residual_whitening(S, has_right, sigma_px**2)
+    return residual_whitening(S, has_right, float(np.linalg.eigvalsh(S_px)[0]))
 
 
 def track_pose(
@@ -112,7 +124,15 @@ def track_pose(
         prior = None  # vision only: the prior has already given (R0, t0) and the matching
     w = params.reprojection_weight if prior is not None else 1.0
     dof = np.where(has_right, 3, 2)
-    L_inv = whitening(cam, P_m @ R0.T + t0, R0, has_right, params.sigma_px, cov_P_m if weight_by_point_cov else None)
+    L_inv = whitening(
+        cam,
+        P_m @ R0.T + t0,
+        R0,
+        has_right,
+        params.sigma_px,
+        cov_P_m if weight_by_point_cov else None,
+        params.sigma_d_px,
+    )
     k = params.huber_k
 
     def evaluate(R: np.ndarray, t: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

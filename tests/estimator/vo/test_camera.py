@@ -1,8 +1,15 @@
 """Eq. 7 and Eq. 13 Jacobians against numerical derivatives through the Eq. 14 retraction."""
 
 import numpy as np
+import pytest
 
-from estimator.vo.camera import StereoCamera, residual_jacobian_point, residual_jacobian_pose, residual_whitening
+from estimator.vo.camera import (
+    StereoCamera,
+    pixel_noise_cov,
+    residual_jacobian_point,
+    residual_jacobian_pose,
+    residual_whitening,
+)
 from estimator.vo.pose_tracking import apply_update
 from measurements import so3
 
@@ -73,3 +80,17 @@ def test_residual_whitening_survives_a_rounding_indefinite_covariance() -> None:
         np.testing.assert_allclose(W[2].T @ W[2], np.pad(sub, ((0, 1), (0, 1))), rtol=1e-9, atol=1e-12)
         if not ok:
             assert np.linalg.eigvalsh(W[0].T @ W[0]).max() <= 1.0 / 0.04 + 1e-9
+
+
+def test_pixel_noise_cov_independent_rows_and_disparity_model() -> None:
+    """Independent: sigma_px^2 I. Disparity: u_r = u_l - d, so drawing u_l's error and d's error apart gives the
+    model's covariance, whose disparity variance is sigma_d_px^2 alone."""
+    np.testing.assert_array_equal(pixel_noise_cov(0.5), 0.25 * np.eye(3))
+    S = pixel_noise_cov(0.2, 0.05)
+    rng = np.random.default_rng(0)
+    e_l = rng.normal(0.0, 0.2, (200_000, 2))
+    e_d = rng.normal(0.0, 0.05, 200_000)
+    e = np.column_stack([e_l, e_l[:, 0] - e_d])
+    np.testing.assert_allclose(np.cov(e.T), S, atol=4e-4)
+    a = np.array([1.0, 0.0, -1.0])  # u_l - u_r = d
+    assert a @ S @ a == pytest.approx(0.05**2)

@@ -163,3 +163,16 @@ def test_keyframe_measurements_chain_from_keyframe_to_keyframe(high_sequence: Sy
     assert vo.anchor_t_s == answers[-1].t_to_s or outs[-1] is None
     assert kf["rel_trans"] < 0.05 and fr["rel_trans"] < 0.1
     assert 0.3 < kf["nees"] < 30.0
+
+
+def test_disparity_right_row_is_wired_through_the_vo(high_sequence: SyntheticSequence) -> None:
+    """``right_row_noise: disparity`` reaches tracking, triangulation and the BA (other answers than the default's)
+    and the long-range VO stays as accurate on the synthetic 150 m sequence."""
+    cfg = VoConfig(relative_to="previous_frame")
+    _, outs_ind, _ = _run(high_sequence, cfg)
+    _, outs, s = _run(high_sequence, dataclasses.replace(cfg, right_row_noise="disparity", stereo_sigma_d_px=0.08))
+    assert any(a.p_c0c1_m.tobytes() != b.p_c0c1_m.tobytes() for a, b in zip(outs[1:], outs_ind[1:], strict=True))
+    assert s["rel_trans"] < 0.05 and s["rot_deg"] < 0.05
+    assert 0.5 < s["nees"] < 15.0
+    with pytest.raises(ConfigError, match="right_row_noise"):
+        load(VoConfig, {"right_row_noise": "white"})

@@ -98,3 +98,31 @@ def test_point_uncertainty_enters_covariance_both_ways() -> None:
     assert 3.5 < np.mean(nees["weighted"]) < 12.0  # linearised point covariance: slightly optimistic
     assert 3.0 < np.mean(nees["sandwich"]) < 12.0
     assert np.mean(nees["ignored"]) > 2 * np.mean(nees["sandwich"])
+
+
+def test_disparity_rows_hold_the_scale_of_a_map_that_has_lost_it() -> None:
+    """Far points (about 1 px of disparity, as at 130 m) with a 10 % depth sigma, tracked once against the true map
+    and once against a map whose scale has walked 4 % short (same pixels): the share of the map's scale error that
+    comes out in the translation. With independent rows the translation follows the map (about 70 %); with the
+    right row modelled as u_l's error plus the matcher's 0.05 px disparity sigma the disparities hold it (about 20 %).
+    """
+    rng = np.random.default_rng(3)
+    n = 300
+    P_c = np.column_stack([rng.uniform(-80, 80, n), rng.uniform(-60, 60, n), rng.uniform(110, 150, n)])
+    t = np.array([1.4, 0.0, 0.0])  # camera-from-map; the map frame is the previous camera's
+    P_m = P_c - t
+    obs = CAM.project(P_c)
+    obs[:, :2] += rng.normal(0, 0.2, (n, 2))
+    obs[:, 2] = obs[:, 0] - (CAM.fx_px * CAM.baseline_m / P_c[:, 2] + rng.normal(0, 0.05, n))
+    params = dataclasses.replace(PARAMS, sigma_px=0.2, huber_k=10.0)
+
+    def t_x(scale: float, sigma_d_px: float | None) -> float:
+        P = scale * P_m
+        ray = P / np.linalg.norm(P, axis=1)[:, None]
+        cov = (0.1 * np.linalg.norm(P, axis=1))[:, None, None] ** 2 * ray[:, :, None] * ray[:, None, :]
+        p = dataclasses.replace(params, sigma_d_px=sigma_d_px)
+        return float(track_pose(CAM, P, obs, np.ones(n, bool), np.eye(3), 0.9 * t, p, cov + 1e-4 * np.eye(3)).t_cm[0])
+
+    share = {sd: (t_x(1.0, sd) - t_x(0.96, sd)) / t_x(1.0, sd) / 0.04 for sd in (None, 0.05)}
+    assert share[None] > 0.5
+    assert share[0.05] < 0.4 * share[None]
