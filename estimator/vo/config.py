@@ -43,8 +43,9 @@ class VoConfig:
     # pose tracking (Eq. 8-14)
     sigma_px: float = field(default=0.2, metadata=_r(1e-3, None))  # reprojection 1-sigma (KLT accuracy)
     # The right row u_r = u_l - d: "independent" of u_l with sigma_px, or "disparity": u_l's error plus the matcher's
-    # own disparity sigma (stereo_sigma_d_px) in tracking, triangulation and the local BA. "disparity" with 0.08 px
-    # (the matcher's measured sigma) holds the VO's scale at 130 m but fails ci_high_altitude gates (docs/tuning.md)
+    # own disparity sigma (stereo_sigma_d_px) in tracking, triangulation and the local BA. "disparity" at 0.08 px (the
+    # matcher's measured sigma) with bspline sub-pixel is better on both outage flights and on ci_high_altitude's ten
+    # seeds, but fails that flight's 3-seed y gate, which is not loosened for a change (docs/tuning.md)
     right_row_noise: str = field(default="independent", metadata={"choices": ("independent", "disparity")})
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
