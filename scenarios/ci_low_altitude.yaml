@@ -7,20 +7,20 @@ timeline:
   - {type: gps_outage, t0_s: 30.0, t1_s: 70.0}
 variants: [ekf, ekf_no_vo]
 gates:
-  # Gates on the median over seeds 1, 3, 4 (tests/scenarios/test_ci_scenarios.py), at about 1.3x the medians that
-  # `python -m scenarios.campaign ci_low_altitude --seeds 1,3,4` measures at commit 3a37181 (ratio gates at the
-  # median / 1.3), never looser than before: ekf over the outage x 0.29, y 0.32, z 0.11 m; ekf_no_vo / ekf x 17.7,
-  # y 8.3. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean position
-  # NEES inside the 95 % band of chi-square(3), [0.216, 9.35].
-  # Two gates re-set once, for the MuJoCo pin (pyproject.toml, 4.0.1), not for a code change: the x 0.29 and
-  # ratio 17.7 above came from an unpinned MuJoCo, on seeds that were lucky then; no release passes every ci_*
-  # gate (4.0.0/4.0.1 fail these two, 4.1.0 and 4.2.0 others; docs/tuning.md, "re-set for the MuJoCo pin"). Under
-  # the pin, seeds 1, 3, 4 give x 0.418 m, ratio 11.9 (10 seeds: 0.70, 8.3): x <= 0.54, ratio >= 9.1.
+  # Gates on the median over seeds 1-10 (tests/scenarios/test_ci_scenarios.py), set on the ten-seed medians that
+  # `python -m scenarios.campaign ci_low_altitude --seeds 10 --jobs 2` measures at commit a4e9d91 (MuJoCo 4.0.1): each at
+  # 1.3x its median (ratio gates at the median / 1.3), or the gate before it where that is tighter and the ten-seed
+  # median passes it. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean
+  # position NEES inside the 95 % band of chi-square(3), [0.216, 9.35].
+  # Ten-seed medians: ekf over the outage x 0.70, y 0.50, z 0.136 m; ekf_no_vo / ekf x 8.3, y 6.9. Until then the
+  # gates were on seeds 1, 3, 4 (x 0.42, y 0.35 m, ratio x 11.9 there): x <= 0.54, y <= 0.41 and ratio x >= 9.1,
+  # which the default fails on ten seeds (and on 67 %, 93 % and 67 % of the 3-seed subsets), are re-set at 0.91,
+  # 0.65 and 6.4 (docs/tuning.md, "The CI on ten seeds"); z and the y ratio are kept.
   # Tighten them as the system improves; never loosen them to make a change pass.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.54}
-  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.41}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.91}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.65}
   - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.15}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 9.1, comparison: min}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 6.4, comparison: min}
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 6.4, comparison: min}
   - {variant: ekf, window: full, metric: rmse_m.x, ratio_to: ekf_no_vo, threshold: 1.1}
   - {variant: ekf, window: full, metric: rmse_m.y, ratio_to: ekf_no_vo, threshold: 1.1}

@@ -1,12 +1,12 @@
 """``python -m scenarios.campaign.seed_luck CAMPAIGN_DIR [--k 3] [--seeds 1,3,4]``: how much a gate on a few
 seeds depends on which seeds they are.
 
-For every gate of a campaign (``campaign.json``, each gate's per-seed values) over more seeds than a CI runs:
+For every gate of a campaign (``campaign.json``, each gate's per-seed values) over more seeds than a gate uses:
 the gate's statistic over the chosen seeds, the median and IQR over all of them, and the share of all k-seed
 subsets whose statistic fails the gate. That share is how often the code that the campaign measured would fail
-its own gate had the CI used other seeds: near 0 % a gate can tell a regression from luck, near 50 % it is a
-coin flip, above it the gate was set on a lucky subset. Exit codes: 0 printed, 2 bad usage or an unreadable
-campaign folder.
+its own gate had the CI used k other seeds: near 0 % a gate can tell a regression from luck, near 50 % it is a
+coin flip, above it the gate was set on a lucky subset (this is why the CI runs ten seeds, not three). Exit
+codes: 0 printed, 2 bad usage or an unreadable campaign folder.
 """
 
 from __future__ import annotations
@@ -95,8 +95,8 @@ def format_rows(table: list[dict], k: int, chosen: Sequence[int]) -> str:
 def main(argv: list[str] | None = None) -> int:
     p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("campaign", type=Path, help="a campaign folder (its campaign.json)")
-    p.add_argument("--k", type=int, default=3, help="seeds per subset, as many as the CI runs (default 3)")
-    p.add_argument("--seeds", default="1,3,4", help="the CI's own seeds (default 1,3,4)")
+    p.add_argument("--k", type=int, default=3, help="seeds per subset, as many as a CI would run (default 3)")
+    p.add_argument("--seeds", default="1,3,4", help="one k-seed subset to show beside the share (default 1,3,4)")
     args = p.parse_args(argv)
     path = args.campaign / "campaign.json"
     try:

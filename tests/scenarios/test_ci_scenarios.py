@@ -1,8 +1,10 @@
-"""The replay layer: each short ci_* scenario end to end (simulate, render, VO, EKF, score) over three seeds,
+"""The replay layer: each short ci_* scenario end to end (simulate, render, VO, EKF, score) over ten seeds,
 through the campaign code, with its gates on the median across the seeds.
 
 This is what makes CI fail when a change makes the estimator worse: one seed cannot tell a regression from
-luck. The seeds share the flight and its clean renders (only the noise differs): later seeds render nothing.
+luck, and nor could three (docs/tuning.md: the 3-seed medians of these flights fail gates set at 1.3x the
+ten-seed medians on a third to nine tenths of the 3-seed subsets). The seeds share the flight and its clean
+renders (only the noise differs): later seeds render nothing, and two run at a time.
 """
 
 from __future__ import annotations
@@ -17,10 +19,9 @@ from scenarios.registry import known_scenarios
 from scenarios.run import EXIT_OK, main
 
 CI_SCENARIOS = [n for n in known_scenarios() if n.startswith("ci_")]
-# The seeds the gates' medians were measured over (the scenario files say at which commit). Seed 2, once left out
-# for a VO crash (LinAlgError in estimator/vo/camera.py residual_whitening), runs since the whitening fix: it is
-# in every 5-seed tuning campaign of docs/tuning.md.
-CI_SEEDS = "1,3,4"
+# The seeds the gates' medians were measured over (the scenario files say at which commit).
+CI_SEEDS = "1-10"
+CI_RUNS = 10
 
 
 def test_there_are_ci_scenarios() -> None:
@@ -29,15 +30,15 @@ def test_there_are_ci_scenarios() -> None:
 
 @pytest.mark.render
 @pytest.mark.parametrize("name", CI_SCENARIOS)
-def test_ci_scenario_passes_its_gates_on_the_median_of_3_seeds(name: str, tmp_path, capsys) -> None:
+def test_ci_scenario_passes_its_gates_on_the_median_of_10_seeds(name: str, tmp_path, capsys) -> None:
     out = tmp_path / name
-    rc = campaign_main([name, "--seeds", CI_SEEDS, "--jobs", "1", "--out", str(out)])
+    rc = campaign_main([name, "--seeds", CI_SEEDS, "--jobs", "2", "--out", str(out)])
     summary = capsys.readouterr().out
     print(summary)  # shown by pytest on failure: every gate line with its median
     doc = json.loads((out / "campaign.json").read_text())
     assert doc["gates"], f"{name} has no gates"
     assert all(g["stat"] == "median" for g in doc["gates"])
-    assert [r["status"] for r in doc["runs"]] == ["ok"] * 3, doc["runs"]
+    assert [r["status"] for r in doc["runs"]] == ["ok"] * CI_RUNS, doc["runs"]
     assert rc == EXIT_OK, summary
     # where each run's time went: every stage's CPU beside its wall time, the VO's apart from the EKF's
     for run in doc["cost"]["runs"]:
