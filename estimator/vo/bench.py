@@ -151,7 +151,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--drift", action="store_true", help="VO-only drift of both configurations, synthetic")
     ap.add_argument("--prior-leak", action="store_true", help="share of a 1 %% prior bias in the VO's answer")
     ap.add_argument("--windowed", action="store_true", help="windowed NEES at 12 m and 130 m, seeds 1 and 2")
-    ap.add_argument("--subpixel", choices=("linear", "bspline"), default="linear", help="sub-pixel refinement timed")
+    ap.add_argument(
+        "--subpixel", choices=("linear", "bspline"), default=VoConfig().subpixel, help="sub-pixel refinement timed"
+    )
     ap.add_argument(
         "--relative-to", choices=("keyframe", "previous_frame"), default="keyframe", help="--windowed: measurements"
     )

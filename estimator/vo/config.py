@@ -44,8 +44,8 @@ class VoConfig:
     sigma_px: float = field(default=0.2, metadata=_r(1e-3, None))  # reprojection 1-sigma (KLT accuracy)
     # The right row u_r = u_l - d: "independent" of u_l with sigma_px, or "disparity": u_l's error plus the matcher's
     # own disparity sigma (stereo_sigma_d_px) in tracking, triangulation and the local BA. "disparity" at 0.08 px (the
-    # matcher's measured sigma) with bspline sub-pixel is better on both outage flights and on ci_high_altitude's ten
-    # seeds, but fails that flight's 3-seed y gate, which is not loosened for a change (docs/tuning.md)
+    # matcher's measured sigma) with bspline sub-pixel is better at 100-150 m and on ci_outage over ten seeds, but
+    # fails ci_low_altitude's ten-seed z gate (0.178 against 0.15 m), which is not loosened for it (docs/tuning.md)
     right_row_noise: str = field(default="independent", metadata={"choices": ("independent", "disparity")})
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
@@ -71,7 +71,12 @@ class VoConfig:
     # inverse-depth filter (Sec. 3.3) and multi-view triangulation (Sec. 3.2)
     # Filter (Eq. 4-6), paper: sigma_d^2 = 1 (kept: smaller values lost in the EKF loop, docs/tuning.md)
     sigma_d_px: float = field(default=1.0, metadata=_r(1e-3, None))
-    stereo_sigma_d_px: float = field(default=0.25, metadata=_r(1e-3, None))  # Eq. 1 for static-stereo points
+    # the matcher's disparity sigma (Eq. 1 for static-stereo points, the right row's "disparity" model); its robust
+    # sigma on rendered frames is 0.06-0.07 px at 40-150 m, 0.11-0.15 px at 10 m (scenarios.disparity_bench)
+    stereo_sigma_d_px: float = field(default=0.25, metadata=_r(1e-3, None))
+    # and its growth with the disparity d: sigma_d^2 = stereo_sigma_d_px^2 + (stereo_sigma_d_per_px d)^2; the matcher
+    # gives 0.08-0.18 px at 3-16 px of disparity (10 m), which 0.013 fits over 0.08. Off: no gain on ci_low_altitude
+    stereo_sigma_d_per_px: float = field(default=0.0, metadata=_r(0.0, None))
     sigma_u1_px: float = field(default=2.0, metadata=_r(1e-3, None))  # paper: sigma_u1^2 = 4
     converged_rel_sigma: float = field(default=0.1, metadata=_r(1e-4, 1.0))  # sigma_rho / rho to join the map
     min_rho_per_m: float = field(default=1e-4, metadata=_r(0.0, None))

@@ -32,6 +32,7 @@ def refine_points(
     iterations: int,
     pose_cov: np.ndarray | None = None,
     sigma_d_px: float | None = None,
+    sigma_d_per_px: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Gauss-Newton on N points from M observations.
 
@@ -39,7 +40,8 @@ def refine_points(
     observing keyframe's camera-from-map pose; ``obs`` (M, 3) measured (u_l, v_l, u_r); ``has_right`` (M,);
     ``pose_cov`` optional (M, 6, 6) covariance of each observing pose (Eq. 14 chart): held fixed, the pose
     error is propagated into that observation's noise through the Eq. 13 Jacobian; ``sigma_d_px`` the stereo
-    matcher's disparity sigma (``pixel_noise_cov``; None: independent rows of ``sigma_px``).
+    matcher's disparity sigma (``pixel_noise_cov``; None: independent rows of ``sigma_px``), ``sigma_d_per_px`` its
+    growth with each observation's measured disparity u_l - u_r.
     Returns refined points (N, 3), their covariances (N, 3, 3) (inverse of J^T W J) and an (N,) mask of
     points whose solve was well-conditioned and stayed in front of every observing camera.
     """
@@ -48,6 +50,8 @@ def refine_points(
     ok = np.ones(n, dtype=bool)
     S_px = pixel_noise_cov(sigma_px, sigma_d_px)
     S = np.broadcast_to(S_px, (len(obs), 3, 3)).copy()
+    if sigma_d_px is not None and sigma_d_per_px > 0.0:
+        S = pixel_noise_cov(sigma_px, sigma_d_px, sigma_d_per_px, np.where(has_right, obs[:, 0] - obs[:, 2], 0.0))
     if pose_cov is not None:
         P_c0 = np.einsum("mij,mj->mi", R_cm, P[point_index]) + t_cm
         P_c0[:, 2] = np.maximum(P_c0[:, 2], 0.1)

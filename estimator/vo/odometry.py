@@ -54,6 +54,7 @@ class LongRangeStereoVO:
         self.timings_s: dict[str, float] = defaultdict(float)
         # the u_r row's noise (``camera.pixel_noise_cov``): the matcher's disparity sigma, or independent rows
         self._sigma_d_rows = c.stereo_sigma_d_px if c.right_row_noise == "disparity" else None
+        self._sigma_d_per_px = c.stereo_sigma_d_per_px
         self._params = TrackingParams(
             c.sigma_px,
             c.huber_k,
@@ -62,6 +63,7 @@ class LongRangeStereoVO:
             c.min_variance_factor,
             c.prior_in_estimate,
             self._sigma_d_rows,
+            self._sigma_d_per_px,
         )
         self._lost = False
         self._prev_left: np.ndarray | None = None
@@ -342,7 +344,9 @@ class LongRangeStereoVO:
         m.P0[s] = cam.back_project(uv[rows])
         rho, var = inverse_depth.stereo_prior(d[rows], self._id_params(cam), c.min_rho_per_m)
         is_direct = direct[rows]
-        var[is_direct] *= (c.stereo_sigma_d_px / c.sigma_d_px) ** 2  # Eq. 1 with the matcher's disparity sigma
+        # Eq. 1 with the matcher's disparity sigma at each point's disparity (``camera.pixel_noise_cov``)
+        sigma_d2 = c.stereo_sigma_d_px**2 + (c.stereo_sigma_d_per_px * d[rows[is_direct]]) ** 2
+        var[is_direct] *= (np.sqrt(sigma_d2) / c.sigma_d_px) ** 2
         self._set_ray_points(cam, s, rho, var)
         m.is_map[s] = is_direct
         return s
@@ -381,7 +385,7 @@ class LongRangeStereoVO:
         pose_cov = np.concatenate([m.anchor_cov_X[s], np.broadcast_to(cov_X, (len(s), 6, 6))])
         P, cov, good = refine_points(
             cam, P_new, np.tile(np.arange(len(s)), 2), R_cm, t_cm, two_obs, np.ones(2 * len(s), dtype=bool),
-            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows,
+            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows, self._sigma_d_per_px,
         )  # fmt: skip
         s = s[good]
         m.P_m[s], m.cov_m[s], m.is_map[s] = P[good], cov[good], True
@@ -410,7 +414,7 @@ class LongRangeStereoVO:
         P, cov, good = refine_points(
             cam, m.P_m[slots_used], index, np.concatenate(R_cm)[use], np.concatenate(t_cm)[use],
             np.concatenate(obs)[use], np.concatenate(has_right)[use], c.sigma_px, c.huber_k, c.ba_iterations,
-            np.concatenate(pose_cov)[use], self._sigma_d_rows,
+            np.concatenate(pose_cov)[use], self._sigma_d_rows, self._sigma_d_per_px,
         )  # fmt: skip
         s = slots_used[good]
         m.P_m[s], m.cov_m[s] = P[good], cov[good]

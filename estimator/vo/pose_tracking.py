@@ -63,6 +63,7 @@ class TrackingParams:
     min_variance_factor: float
     prior_in_estimate: bool = False  # Eq. 8's blend (ablation); False: vision-only estimate
     sigma_d_px: float | None = None  # the matcher's disparity sigma (``pixel_noise_cov``); None: independent rows
+    sigma_d_per_px: float = 0.0  # its growth with the disparity (``pixel_noise_cov``)
 
 
 def apply_update(R: np.ndarray, t: np.ndarray, dX: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -85,15 +86,17 @@ def whitening(
     sigma_px: float,
     cov_P_m: np.ndarray | None,
     sigma_d_px: float | None = None,
+    sigma_d_per_px: float = 0.0,
 ) -> np.ndarray:
-    """(N, 3, 3) L^-1 with L L^T = S_px + J_P cov_P J_P^T (S_px: ``pixel_noise_cov``); rows of missing right
-    matches zeroed."""
-    n = P_c.shape[0]
+    """(N, 3, 3) L^-1 with L L^T = S_px + J_P cov_P J_P^T (S_px: ``pixel_noise_cov`` at each point's predicted
+    disparity); rows of missing right matches zeroed."""
+    P_c = P_c.copy()
+    P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
     S_px = pixel_noise_cov(sigma_px, sigma_d_px)
-    S = np.broadcast_to(S_px, (n, 3, 3)).copy()
+    S = pixel_noise_cov(sigma_px, sigma_d_px, sigma_d_per_px, cam.fx_px * cam.baseline_m / P_c[:, 2])
+    if sigma_d_px is None:
+        S = np.broadcast_to(S, (P_c.shape[0], 3, 3)).copy()
     if cov_P_m is not None:
-        P_c = P_c.copy()
-        P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
         J = residual_jacobian_point(cam, P_c, R_cm)
         S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
     return residual_whitening(S, has_right, float(np.linalg.eigvalsh(S_px)[0]))
@@ -132,6 +135,7 @@ def track_pose(
         params.sigma_px,
         cov_P_m if weight_by_point_cov else None,
         params.sigma_d_px,
+        params.sigma_d_per_px,
     )
     k = params.huber_k
 

@@ -94,3 +94,15 @@ def test_pixel_noise_cov_independent_rows_and_disparity_model() -> None:
     np.testing.assert_allclose(np.cov(e.T), S, atol=4e-4)
     a = np.array([1.0, 0.0, -1.0])  # u_l - u_r = d
     assert a @ S @ a == pytest.approx(0.05**2)
+
+
+def test_pixel_noise_cov_disparity_sigma_grows_with_the_disparity() -> None:
+    """Given each observation's disparity, sigma_d^2 = sigma_d_px^2 + (sigma_d_per_px d)^2 in the disparity
+    direction and nothing else changes; with no growth it is the constant model's covariance, bit for bit."""
+    d = np.array([0.5, 4.0, 12.0])
+    S = pixel_noise_cov(0.2, 0.08, 0.013, d)
+    a = np.array([1.0, 0.0, -1.0])
+    np.testing.assert_allclose(np.einsum("i,nij,j->n", a, S, a), 0.08**2 + (0.013 * d) ** 2, rtol=1e-12)
+    np.testing.assert_array_equal(S[:, :2, :], np.broadcast_to(pixel_noise_cov(0.2, 0.08)[:2, :], (3, 2, 3)))
+    flat = pixel_noise_cov(0.2, 0.08, 0.0, d)
+    assert flat.tobytes() == np.broadcast_to(pixel_noise_cov(0.2, 0.08), (3, 3, 3)).tobytes()

@@ -176,3 +176,16 @@ def test_disparity_right_row_is_wired_through_the_vo(high_sequence: SyntheticSeq
     assert 0.5 < s["nees"] < 15.0
     with pytest.raises(ConfigError, match="right_row_noise"):
         load(VoConfig, {"right_row_noise": "white"})
+
+
+def test_disparity_sigma_growth_is_wired_through_the_vo(low_sequence: SyntheticSequence) -> None:
+    """``stereo_sigma_d_per_px`` reaches the stereo-mode VO at 10 m (disparities of 10-20 px: other answers than
+    without it), keeps it accurate, and a negative value is refused with the key named."""
+    cfg = VoConfig(relative_to="previous_frame", right_row_noise="disparity", stereo_sigma_d_px=0.08)
+    _, outs_flat, _ = _run(low_sequence, cfg)
+    _, outs, s = _run(low_sequence, dataclasses.replace(cfg, stereo_sigma_d_per_px=0.013))
+    assert any(a.p_c0c1_m.tobytes() != b.p_c0c1_m.tobytes() for a, b in zip(outs[1:], outs_flat[1:], strict=True))
+    assert s["rel_trans"] < 0.02 and s["rot_deg"] < 0.05
+    assert 0.3 < s["nees"] < 15.0
+    with pytest.raises(ConfigError, match="stereo_sigma_d_per_px"):
+        load(VoConfig, {"stereo_sigma_d_per_px": -0.01})
