@@ -7,6 +7,7 @@ in which order, or whether the campaign was resumed.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -18,6 +19,7 @@ from evaluation.gates import Gate, GateError, evaluate_gate, format_gate, passes
 from evaluation.metrics import AXES
 from evaluation.metrics_json import read_metrics_json
 from evaluation.trajectory_io import GROUND_TRUTH_NAME, read_estimate, read_tum
+from measurements.config import ConfigError
 
 # Per window, the metrics a campaign summarises (dotted paths into the window dict).
 METRICS = (
@@ -32,6 +34,15 @@ METRICS = (
     "truth.paper.ate_rmse_m",
 )
 NEES_GRID_HZ = 1.0  # the ensemble NEES is taken on a 1 Hz grid (consecutive 100 Hz samples say little more)
+
+
+def read_campaign(folder: Path) -> dict:
+    """A campaign folder's ``campaign.json``; ConfigError naming the file where it is missing or not JSON."""
+    path = folder / "campaign.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError) as e:
+        raise ConfigError(f"{path}: not a readable campaign.json ({e})") from e
 
 
 def statistic(values: Sequence[float], stat: str) -> float:

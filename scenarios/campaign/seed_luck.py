@@ -12,7 +12,6 @@ codes: 0 printed, 2 bad usage or an unreadable campaign folder.
 from __future__ import annotations
 
 import itertools
-import json
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -22,7 +21,7 @@ import numpy as np
 from evaluation.gates import gate_label, passes
 from measurements.cli import guarded
 from measurements.config import ConfigError
-from scenarios.campaign.aggregate import statistic
+from scenarios.campaign.aggregate import read_campaign, statistic
 from scenarios.campaign.plan import parse_seeds
 from scenarios.run import EXIT_OK, EXIT_USAGE, _Parser
 
@@ -98,12 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--k", type=int, default=3, help="seeds per subset, as many as a CI would run (default 3)")
     p.add_argument("--seeds", default="1,3,4", help="one k-seed subset to show beside the share (default 1,3,4)")
     args = p.parse_args(argv)
-    path = args.campaign / "campaign.json"
     try:
-        try:
-            campaign = json.loads(path.read_text())
-        except (OSError, ValueError) as e:
-            raise ConfigError(f"{path}: not a readable campaign.json ({e})") from e
+        campaign = read_campaign(args.campaign)
         chosen = parse_seeds(args.seeds)
         if len(chosen) != args.k:
             raise ConfigError(f"--seeds: {len(chosen)} seeds, but --k is {args.k}")
@@ -112,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     if not table:
-        print(f"{path}: no gate with a value on more than {args.k} seeds")
+        print(f"{args.campaign / 'campaign.json'}: no gate with a value on more than {args.k} seeds")
         return EXIT_OK
     print(format_rows(table, args.k, chosen))
     return EXIT_OK
