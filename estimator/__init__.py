@@ -21,3 +21,5 @@ dataset folder (EuRoC layout, read through ``euroc``): ``python -m estimator.run
 
 The estimator never imports the simulator, MuJoCo, rerun, evaluation or scenarios.
 """
+
+import measurements  # noqa: F401  (first: measurements.cpu_baseline pins the numeric kernels before numpy loads)

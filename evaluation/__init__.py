@@ -5,3 +5,5 @@ scenarios or mujoco. Entry points: :func:`evaluation.pipeline.evaluate_run` (sco
 :func:`evaluation.pipeline.rescore_run` (re-score a run folder from its files), ``python -m evaluation.score``
 (any trajectory against a dataset folder, or beside a run folder's variants).
 """
+
+import measurements  # noqa: F401  (first: measurements.cpu_baseline pins the numeric kernels before numpy loads)

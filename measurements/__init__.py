@@ -12,9 +12,10 @@ Conventions (DESIGN.md §2), stated once here:
 - SI units; time in float seconds since scenario start on one clock for all sensors. Records that
   reach the estimator late carry both their measurement time ``t_s`` and arrival time ``t_arrival_s``.
 
-This module imports numpy only.
+This module imports numpy only, after ``cpu_baseline`` has pinned its kernels (before numpy loads).
 """
 
+from measurements import cpu_baseline  # noqa: F401  (first: it must run before numpy loads)
 from measurements.records import (
     BaroSample,
     EstimateTrack,

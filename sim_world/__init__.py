@@ -1,0 +1,1 @@
+import measurements  # noqa: F401  (first: measurements.cpu_baseline pins the numeric kernels before numpy loads)

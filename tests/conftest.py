@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+# isort: off
+import measurements  # noqa: F401  (first: measurements.cpu_baseline pins the numeric kernels before numpy loads)
+
+# isort: on
 from pathlib import Path
 
 import pytest

@@ -18,6 +18,7 @@ from collections.abc import Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from measurements.config import ConfigError
+from measurements.cpu_baseline import PINNED
 from measurements.io import atomic_write_text
 from scenarios.campaign.plan import Job
 from scenarios.cost import cpu_s
@@ -143,7 +144,8 @@ def _run_ray(waves: list[list[Job]], n_jobs: int, address: str | None) -> Iterat
         raise ConfigError("--backend ray: Ray is not installed; pip install 'mavfusion[ray]'") from None
     started = not ray.is_initialized()
     if started:
-        env = {k: os.environ[k] for k in ("MUJOCO_GL",) if k in os.environ}
+        # a Ray worker loads numpy before it runs a job: it needs the pinned kernels' variables at its start
+        env = {k: os.environ[k] for k in ("MUJOCO_GL", *PINNED) if k in os.environ}
         kwargs = {"num_cpus": n_jobs} if address is None else {"address": address}
         ray.init(**kwargs, include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
     try:
