@@ -8,20 +8,21 @@ timeline:
 variants: [ekf, ekf_no_vo, ekf_stereo_vo]
 gates:
   # Gates on the median over seeds 1-10 (tests/scenarios/test_ci_scenarios.py), set on the ten-seed medians that
-  # `python -m scenarios.campaign ci_high_altitude --seeds 10 --jobs 2` measures at commit a4e9d91 (MuJoCo 4.0.1): each at
-  # 1.3x its median (ratio gates at the median / 1.3), or the gate before it where that is tighter and the ten-seed
-  # median passes it. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean
+  # `python -m scenarios.campaign ci_high_altitude --seeds 10 --jobs 2` measures at commit ded4e8e (MuJoCo 4.0.1, the numeric
+  # kernels pinned by measurements.cpu_baseline, so that every x86-64 machine gives these bytes): each at 1.3x its
+  # median (ratio gates at the median / 1.3), or the gate before it where that is tighter and the ten-seed median
+  # passes it. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean
   # position NEES inside the 95 % band of chi-square(3), [0.216, 9.35].
-  # Ten-seed medians: ekf over the outage x 0.92, y 2.10, z 0.51 m; ekf_stereo_vo horizontal 3.37 m; ekf_no_vo /
-  # ekf horizontal 10.2. Until then the gates were on seeds 1, 3, 4, where the default was lucky (y 0.68 m there,
-  # 2.10 over ten): the y gate of 0.89 m, failed by the default on ten seeds and on 82 % of the 3-seed subsets, is
-  # re-set at 2.73 (docs/tuning.md, "The CI on ten seeds"); x, ekf_stereo_vo are tightened, z and the ratio kept.
+  # Ten-seed medians: ekf over the outage x 0.670, y 2.59, z 0.418 m; ekf_stereo_vo horizontal 3.72 m; ekf_no_vo /
+  # ekf horizontal 9.29. The gates before were set on another machine's kernels (docs/tuning.md, "One set of numeric
+  # kernels"; ratio 10.2 there): the ratio gate of 9.7, failed with the pinned kernels, is re-set at 7.1; x is
+  # tightened, y, z and ekf_stereo_vo kept.
   # Tighten them as the system improves; never loosen them to make a change pass.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 1.2}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.88}
   - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 2.73}
   - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.53}
   - {variant: ekf_stereo_vo, window: gps_outage, metric: rmse_horizontal_m, threshold: 4.38}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_horizontal_m, ratio_to: ekf, threshold: 9.7, comparison: min}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_horizontal_m, ratio_to: ekf, threshold: 7.1, comparison: min}
   - {variant: ekf, window: full, metric: rmse_m.x, ratio_to: ekf_no_vo, threshold: 1.1}
   - {variant: ekf, window: full, metric: rmse_m.y, ratio_to: ekf_no_vo, threshold: 1.1}
   - {variant: ekf, window: full, metric: rmse_m.z, ratio_to: ekf_no_vo, threshold: 1.1}

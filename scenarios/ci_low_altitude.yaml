@@ -8,20 +8,20 @@ timeline:
 variants: [ekf, ekf_no_vo]
 gates:
   # Gates on the median over seeds 1-10 (tests/scenarios/test_ci_scenarios.py), set on the ten-seed medians that
-  # `python -m scenarios.campaign ci_low_altitude --seeds 10 --jobs 2` measures at commit a4e9d91 (MuJoCo 4.0.1): each at
-  # 1.3x its median (ratio gates at the median / 1.3), or the gate before it where that is tighter and the ten-seed
-  # median passes it. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean
+  # `python -m scenarios.campaign ci_low_altitude --seeds 10 --jobs 2` measures at commit ded4e8e (MuJoCo 4.0.1, the numeric
+  # kernels pinned by measurements.cpu_baseline, so that every x86-64 machine gives these bytes): each at 1.3x its
+  # median (ratio gates at the median / 1.3), or the gate before it where that is tighter and the ten-seed median
+  # passes it. Over the whole flight: ekf no worse than ekf_no_vo (within 10 %) on every axis, and its mean
   # position NEES inside the 95 % band of chi-square(3), [0.216, 9.35].
-  # Ten-seed medians: ekf over the outage x 0.70, y 0.50, z 0.136 m; ekf_no_vo / ekf x 8.3, y 6.9. Until then the
-  # gates were on seeds 1, 3, 4 (x 0.42, y 0.35 m, ratio x 11.9 there): x <= 0.54, y <= 0.41 and ratio x >= 9.1,
-  # which the default fails on ten seeds (and on 67 %, 93 % and 67 % of the 3-seed subsets), are re-set at 0.91,
-  # 0.65 and 6.4 (docs/tuning.md, "The CI on ten seeds"); z and the y ratio are kept.
+  # Ten-seed medians: ekf over the outage x 0.584, y 0.518, z 0.136 m; ekf_no_vo / ekf x 8.2, y 9.6 (the gates
+  # before were on another machine's kernels, docs/tuning.md "One set of numeric kernels"): x and the y ratio are
+  # tightened, y, z and the x ratio kept.
   # Tighten them as the system improves; never loosen them to make a change pass.
-  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.91}
+  - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.76}
   - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.65}
   - {variant: ekf, window: gps_outage, metric: rmse_m.z, threshold: 0.15}
   - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.x, ratio_to: ekf, threshold: 6.4, comparison: min}
-  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 6.4, comparison: min}
+  - {variant: ekf_no_vo, window: gps_outage, metric: rmse_m.y, ratio_to: ekf, threshold: 7.3, comparison: min}
   - {variant: ekf, window: full, metric: rmse_m.x, ratio_to: ekf_no_vo, threshold: 1.1}
   - {variant: ekf, window: full, metric: rmse_m.y, ratio_to: ekf_no_vo, threshold: 1.1}
   - {variant: ekf, window: full, metric: rmse_m.z, ratio_to: ekf_no_vo, threshold: 1.1}
