@@ -25,6 +25,7 @@ import numpy as np
 from scipy.stats import wilcoxon
 
 from evaluation.gates import gate_label
+from evaluation.report import _table
 from measurements.cli import EXIT_GATE_FAILED, EXIT_OK, EXIT_USAGE, guarded
 from measurements.config import ConfigError
 from scenarios.campaign.aggregate import read_campaign
@@ -106,21 +107,17 @@ def paired_gates(base: Mapping, base_setting: str, other: Mapping, other_setting
 
 def format_table(rows: list[Paired], alpha: float) -> str:
     """A Markdown table of ``paired_gates``; a gate with fewer than MIN_PAIRS common seeds is listed, not judged."""
-    lines = [
-        "| gate | seeds | base median | other median | median ratio other / base | seeds worse | p (Wilcoxon) "
-        "| verdict |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
+    header = ["gate", "seeds", "base median", "other median", "median ratio other / base", "seeds worse"]
+    header += ["p (Wilcoxon)", "verdict"]
+    table: list[list[object]] = []
     for r in rows:
         n = len(r.seeds)
         if n < MIN_PAIRS:
-            lines.append(f"| `{r.gate}` | {n} | | | | | | too few common seeds (at least {MIN_PAIRS}) |")
+            table.append([f"`{r.gate}`", n, "", "", "", "", "", f"too few common seeds (at least {MIN_PAIRS})"])
             continue
-        lines.append(
-            f"| `{r.gate}` | {n} | {np.median(r.base):.3g} | {np.median(r.other):.3g} | {np.median(r.ratios):.3f} "
-            f"| {r.worse_seeds} of {n} | {r.p_value:.3g} | {r.verdict(alpha)} |"
-        )
-    return "\n".join(lines)
+        medians = [f"{np.median(r.base):.3g}", f"{np.median(r.other):.3g}", f"{np.median(r.ratios):.3f}"]
+        table.append([f"`{r.gate}`", n, *medians, f"{r.worse_seeds} of {n}", f"{r.p_value:.3g}", r.verdict(alpha)])
+    return "\n".join(_table(header, table)).rstrip()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -147,11 +144,8 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
-    if not rows:
-        print(f"no gate of {base_setting!r} is in {other_setting!r}")
-        return EXIT_OK
     print(f"base: {args.base} [{base_setting}]   other: {other_dir} [{other_setting}]")
-    print(format_table(rows, args.alpha))
+    print(format_table(rows, args.alpha) if rows else "no gate of the base setting is in the other")
     judged = [r for r in rows if len(r.seeds) >= MIN_PAIRS]
     called = [r for r in judged if r.verdict(args.alpha) != "no detectable difference"]
     worse = [r for r in called if r.verdict(args.alpha) == "worse"]

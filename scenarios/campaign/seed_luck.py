@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from evaluation.gates import gate_label, passes
+from evaluation.report import _table
 from measurements.cli import guarded
 from measurements.config import ConfigError
 from scenarios.campaign.aggregate import read_campaign, statistic
@@ -78,17 +79,20 @@ def rows(campaign: Mapping, k: int, chosen: Sequence[int]) -> list[dict]:
 def format_rows(table: list[dict], k: int, chosen: Sequence[int]) -> str:
     """A Markdown table of ``rows``."""
     seeds = ", ".join(map(str, chosen))
-    lines = [
-        f"| setting | gate | threshold | over seeds {seeds} | median over all (IQR) | {k}-seed subsets failing |",
-        "|---|---|---|---|---|---|",
+    header = ["setting", "gate", "threshold", f"over seeds {seeds}", "median over all (IQR)"]
+    header.append(f"{k}-seed subsets failing")
+    body = [
+        [
+            r["setting"],
+            f"`{r['gate']}`",
+            f"{'≤' if r['comparison'] == 'max' else '≥'} {r['threshold']:g}",
+            f"{r['chosen']:.3g}",
+            f"{r['median']:.3g} ({r['iqr'][0]:.3g}-{r['iqr'][1]:.3g}), n = {r['n']}",
+            f"{100 * r['share_failing']:.0f} %",
+        ]
+        for r in table
     ]
-    for r in table:
-        op = "≤" if r["comparison"] == "max" else "≥"
-        lines.append(
-            f"| {r['setting']} | `{r['gate']}` | {op} {r['threshold']:g} | {r['chosen']:.3g} | {r['median']:.3g} "
-            f"({r['iqr'][0]:.3g}-{r['iqr'][1]:.3g}), n = {r['n']} | {100 * r['share_failing']:.0f} % |"
-        )
-    return "\n".join(lines)
+    return "\n".join(_table(header, body)).rstrip()
 
 
 def main(argv: list[str] | None = None) -> int:
