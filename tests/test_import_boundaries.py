@@ -72,6 +72,8 @@ def test_measurements_imports_only_numpy() -> None:
         "threading",
         "time",
         "traceback",
+        "platform",  # measurements/cpu_baseline.py: kernels are pinned on x86-64 only
+        "warnings",  # measurements/cpu_baseline.py: numpy loaded before the pin
     }
     for path in _modules("measurements"):
         if "euroc" in path.relative_to(ROOT / "measurements").parts:
