@@ -92,14 +92,15 @@ def _per_seed(gate: Mapping) -> dict[int, float]:
 
 
 def paired_gates(base: Mapping, base_setting: str, other: Mapping, other_setting: str) -> list[Paired]:
-    """The gates of ``base_setting`` that ``other_setting`` has too (matched by ``gate_label``), paired by seed."""
-    others = {gate_label(g): g for g in other.get("gates", []) if g.get("setting") == other_setting}
+    """The gates of ``base_setting`` that ``other_setting`` has too (matched by ``gate_label`` and direction: a band's
+    two gates on one metric stay apart), paired by seed."""
+    others = {(gate_label(g), g["comparison"]): g for g in other.get("gates", []) if g.get("setting") == other_setting}
     out = []
     for g in base.get("gates", []):
         label = gate_label(g)
-        if g.get("setting") != base_setting or label not in others:
+        if g.get("setting") != base_setting or (label, g["comparison"]) not in others:
             continue
-        b, o = _per_seed(g), _per_seed(others[label])
+        b, o = _per_seed(g), _per_seed(others[(label, g["comparison"])])
         seeds = tuple(sorted(set(b) & set(o)))
         out.append(Paired(label, g["comparison"], seeds, tuple(b[s] for s in seeds), tuple(o[s] for s in seeds)))
     return out

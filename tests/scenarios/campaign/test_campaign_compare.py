@@ -64,6 +64,15 @@ def test_gates_pair_by_label_and_common_seeds() -> None:
     assert z.seeds == (1, 2) and z.base == (1.0, 2.0) and z.other == (3.0, 4.0)  # seed 3 failed in base
 
 
+def test_a_bands_two_gates_pair_with_their_own_direction() -> None:
+    base = {"gates": [_gate("base", {1: 1.0}, metric="nees_pos_mean"),
+                      _gate("base", {1: 1.0}, metric="nees_pos_mean", comparison="min")]}  # fmt: skip
+    other = {"gates": [_gate("b", {1: 5.0}, metric="nees_pos_mean"),
+                       _gate("b", {1: 7.0}, metric="nees_pos_mean", comparison="min")]}  # fmt: skip
+    upper, lower = paired_gates(base, "base", other, "b")
+    assert (upper.comparison, upper.other) == ("max", (5.0,)) and (lower.comparison, lower.other) == ("min", (7.0,))
+
+
 def test_cli_judges_two_settings_of_one_campaign(tmp_path, capsys) -> None:
     worse = {s: 1.2 * v for s, v in SPREAD.items()}
     gates = [_gate("base", SPREAD), _gate("b", worse)]
