@@ -85,6 +85,13 @@ def residual_jacobian_pose(cam: StereoCamera, P_c: np.ndarray) -> np.ndarray:
     return np.concatenate([D @ skew_P, -D], axis=2)
 
 
+def disparity_var(sigma_d_px: float, sigma_d_per_px: float, d_px: np.ndarray) -> np.ndarray:
+    """The stereo matcher's disparity variance [px^2] at disparities ``d_px``: sigma_d_px^2 + (sigma_d_per_px d)^2,
+    growing with the disparity (the matched patch's disparity gradient on sloped, near ground;
+    ``scenarios.disparity_bench``)."""
+    return sigma_d_px**2 + (sigma_d_per_px * np.asarray(d_px, float)) ** 2
+
+
 def pixel_noise_cov(
     sigma_px: float, sigma_d_px: float | None = None, sigma_d_per_px: float = 0.0, d_px: np.ndarray | None = None
 ) -> np.ndarray:
@@ -92,19 +99,18 @@ def pixel_noise_cov(
 
     ``sigma_d_px`` None: three independent rows of ``sigma_px`` (KLT accuracy), so the disparity u_l - u_r is
     taken as sqrt(2) sigma_px. Otherwise u_r = u_l - d with the stereo matcher's own disparity sigma: the right
-    row shares the left row's error and adds sigma_d^2 (a disparity far more precise than the track), where
-    sigma_d^2 = sigma_d_px^2 + (sigma_d_per_px d)^2 grows with the disparity ``d_px`` (the matched patch's
-    disparity gradient on sloped, near ground; ``scenarios.disparity_bench``), sigma_d_px alone without ``d_px``.
+    row shares the left row's error and adds the matcher's variance (a disparity far more precise than the track),
+    ``disparity_var`` at each of ``d_px``, sigma_d_px^2 alone without ``d_px``.
     """
     S = sigma_px**2 * np.eye(3)
-    if sigma_d_px is None:
-        return S
-    S[0, 2] = S[2, 0] = sigma_px**2
-    S[2, 2] += sigma_d_px**2
+    if sigma_d_px is not None:
+        S[0, 2] = S[2, 0] = sigma_px**2
+        S[2, 2] += sigma_d_px**2
     if d_px is None:
         return S
     S_n = np.broadcast_to(S, (len(d_px), 3, 3)).copy()
-    S_n[:, 2, 2] += (sigma_d_per_px * np.asarray(d_px, float)) ** 2
+    if sigma_d_px is not None:
+        S_n[:, 2, 2] += disparity_var(0.0, sigma_d_per_px, d_px)  # the growth; sigma_d_px^2 is in S already
     return S_n
 
 

@@ -49,9 +49,7 @@ def refine_points(
     P = P_m.copy()
     ok = np.ones(n, dtype=bool)
     S_px = pixel_noise_cov(sigma_px, sigma_d_px)
-    S = np.broadcast_to(S_px, (len(obs), 3, 3)).copy()
-    if sigma_d_px is not None and sigma_d_per_px > 0.0:
-        S = pixel_noise_cov(sigma_px, sigma_d_px, sigma_d_per_px, np.where(has_right, obs[:, 0] - obs[:, 2], 0.0))
+    S = pixel_noise_cov(sigma_px, sigma_d_px, sigma_d_per_px, np.where(has_right, obs[:, 0] - obs[:, 2], 0.0))
     if pose_cov is not None:
         P_c0 = np.einsum("mij,mj->mi", R_cm, P[point_index]) + t_cm
         P_c0[:, 2] = np.maximum(P_c0[:, 2], 0.1)

@@ -20,7 +20,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from estimator.vo import inverse_depth
-from estimator.vo.camera import StereoCamera
+from estimator.vo.camera import StereoCamera, disparity_var
 from estimator.vo.config import VoConfig
 from estimator.vo.features import detect_grid, track_klt
 from estimator.vo.local_ba import refine_points
@@ -344,8 +344,8 @@ class LongRangeStereoVO:
         m.P0[s] = cam.back_project(uv[rows])
         rho, var = inverse_depth.stereo_prior(d[rows], self._id_params(cam), c.min_rho_per_m)
         is_direct = direct[rows]
-        # Eq. 1 with the matcher's disparity sigma at each point's disparity (``camera.pixel_noise_cov``)
-        sigma_d2 = c.stereo_sigma_d_px**2 + (c.stereo_sigma_d_per_px * d[rows[is_direct]]) ** 2
+        # Eq. 1 with the matcher's disparity sigma at each point's disparity (``camera.disparity_var``)
+        sigma_d2 = disparity_var(c.stereo_sigma_d_px, c.stereo_sigma_d_per_px, d[rows[is_direct]])
         var[is_direct] *= (np.sqrt(sigma_d2) / c.sigma_d_px) ** 2
         self._set_ray_points(cam, s, rho, var)
         m.is_map[s] = is_direct

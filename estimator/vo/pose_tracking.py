@@ -94,8 +94,6 @@ def whitening(
     P_c[:, 2] = np.maximum(P_c[:, 2], _MIN_DEPTH_M)
     S_px = pixel_noise_cov(sigma_px, sigma_d_px)
     S = pixel_noise_cov(sigma_px, sigma_d_px, sigma_d_per_px, cam.fx_px * cam.baseline_m / P_c[:, 2])
-    if sigma_d_px is None:
-        S = np.broadcast_to(S, (P_c.shape[0], 3, 3)).copy()
     if cov_P_m is not None:
         J = residual_jacobian_point(cam, P_c, R_cm)
         S += J @ cov_P_m @ np.transpose(J, (0, 2, 1))
