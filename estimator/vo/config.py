@@ -44,8 +44,8 @@ class VoConfig:
     sigma_px: float = field(default=0.2, metadata=_r(1e-3, None))  # reprojection 1-sigma (KLT accuracy)
     # The right row u_r = u_l - d: "independent" of u_l with sigma_px, or "disparity": u_l's error plus the matcher's
     # own disparity sigma (stereo_sigma_d_px) in tracking, triangulation and the local BA. "disparity" at 0.08 px (the
-    # matcher's measured sigma) with bspline sub-pixel is better at 100-150 m and on ci_outage over ten seeds, but
-    # fails ci_low_altitude's ten-seed z gate (0.178 against 0.15 m), which is not loosened for it (docs/tuning.md)
+    # matcher's measured sigma) with bspline sub-pixel is better at 100-150 m over ten seeds, but worse in z at 10 m
+    # (ci_low_altitude 0.187 against 0.136 m, worse on 9 of 10 seeds: scenarios.campaign.compare, docs/tuning.md)
     right_row_noise: str = field(default="independent", metadata={"choices": ("independent", "disparity")})
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
