@@ -45,8 +45,19 @@ class VoConfig:
     # The right row u_r = u_l - d: "independent" of u_l with sigma_px, or "disparity": u_l's error plus the matcher's
     # own disparity sigma (stereo_sigma_d_px) in tracking, triangulation and the local BA. "disparity" at 0.08 px (the
     # matcher's measured sigma) with bspline sub-pixel is better at 100-150 m over ten seeds, but worse in z at 10 m
-    # (ci_low_altitude 0.187 against 0.136 m, worse on 9 of 10 seeds: scenarios.campaign.compare, docs/tuning.md)
+    # (ci_low_altitude 0.187 against 0.136 m, worse on 9 of 10 seeds: scenarios.campaign.compare, docs/tuning.md);
+    # bspline alone costs that z too (0.213, 9 of 10 seeds)
     right_row_noise: str = field(default="independent", metadata={"choices": ("independent", "disparity")})
+    # The same three in long-range mode only (Sec. 3.1: disparities of about a pixel) where given; null: as above.
+    # long_range_stereo_sigma_d_px sets the rows' sigma (a long-range frame adds no static-stereo point). With
+    # disparity, 0.08 px and bspline there, gps_outage_500s x is 5.95 against 14.35 m over ten seeds (better on all
+    # ten), but the low ci_* flights flip to long-range mode for a few frames (tilted turns; the ground at rest,
+    # nearer than the matcher's range) and ci_outage x is worse on 10 of 10 seeds: off (docs/tuning.md)
+    long_range_right_row_noise: str | None = field(
+        default=None, metadata={"choices": ("independent", "disparity", None)}
+    )
+    long_range_stereo_sigma_d_px: float | None = field(default=None, metadata=_r(1e-3, None))
+    long_range_subpixel: str | None = field(default=None, metadata={"choices": ("linear", "bspline", None)})
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
     # estimate (the paper's blend, weight w = reprojection_weight). On: the vision-only answer (false, issue 11

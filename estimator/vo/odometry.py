@@ -31,6 +31,8 @@ from estimator.vo.stereo_matching import match_rows
 from estimator.vo.triangulation import triangulate_keyframe_pair
 from measurements import RelativePose, StereoFrame
 
+MODES = ("stereo", "long_range")  # Sec. 3.1: static-stereo points, or long-range (monocular-like) tracking
+
 STAGES = ("detection", "stereo_matching", "tracking", "optimisation", "mapping")
 
 
@@ -52,19 +54,16 @@ class LongRangeStereoVO:
         self.frames = 0
         self.mode = "stereo"
         self.timings_s: dict[str, float] = defaultdict(float)
-        # the u_r row's noise (``camera.pixel_noise_cov``): the matcher's disparity sigma, or independent rows
-        self._sigma_d_rows = c.stereo_sigma_d_px if c.right_row_noise == "disparity" else None
+        # per mode (Sec. 3.1): the u_r row's noise (``camera.pixel_noise_cov``: the matcher's disparity sigma, or
+        # None, independent rows), the tracking parameters and the sub-pixel refinement (``VoConfig.long_range_*``)
         self._sigma_d_per_px = c.stereo_sigma_d_per_px
-        self._params = TrackingParams(
-            c.sigma_px,
-            c.huber_k,
-            c.reprojection_weight,
-            c.lm_iterations,
-            c.min_variance_factor,
-            c.prior_in_estimate,
-            self._sigma_d_rows,
-            self._sigma_d_per_px,
-        )
+        self._sigma_d_rows = {mode: _row_sigma(c, mode) for mode in MODES}
+        self._subpixel = {"stereo": c.subpixel, "long_range": c.long_range_subpixel or c.subpixel}
+        shared = (c.sigma_px, c.huber_k, c.reprojection_weight, c.lm_iterations, c.min_variance_factor)
+        self._params = {
+            mode: TrackingParams(*shared, c.prior_in_estimate, self._sigma_d_rows[mode], self._sigma_d_per_px)
+            for mode in MODES
+        }
         self._lost = False
         self._prev_left: np.ndarray | None = None
         self._T_mc = np.eye(4)
@@ -140,7 +139,7 @@ class LongRangeStereoVO:
             return lost
         with self._timer("optimisation"):
             res = track_pose(
-                cam, m.P_m[idx], obs, has_right, R0, t0, self._params, m.cov_m[idx], pose_prior, c.long_range
+                cam, m.P_m[idx], obs, has_right, R0, t0, self._params[self.mode], m.cov_m[idx], pose_prior, c.long_range
             )
         n_inliers = int(res.inliers.sum())
         if n_inliers < c.min_inliers or not np.all(np.isfinite(res.cov)):
@@ -209,7 +208,7 @@ class LongRangeStereoVO:
             d_hi = np.clip(d_pred + margin, 0.0, c.max_disparity_px)
             disparity = match_rows(
                 frame.left, frame.right, uv, d_lo, d_hi, c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey,
-                c.subpixel,
+                self._subpixel[self.mode],
             )  # fmt: skip
         has_right = np.isfinite(disparity)
         return idx, np.column_stack([uv, uv[:, 0] - np.nan_to_num(disparity)]), has_right, disparity
@@ -292,7 +291,7 @@ class LongRangeStereoVO:
         with self._timer("detection"):
             new_uv = detect_new_features(frame.left, m.uv[keep], c)
         with self._timer("stereo_matching"):
-            d = match_new_features(frame.left, frame.right, new_uv, c)
+            d = match_new_features(frame.left, frame.right, new_uv, c, self._subpixel[self.mode])
         with self._timer("mapping"):
             new = self._add_landmarks(cam, T_mc, cov_X, kf_id, new_uv, d, initial)
             m.keyframes.append(
@@ -385,7 +384,7 @@ class LongRangeStereoVO:
         pose_cov = np.concatenate([m.anchor_cov_X[s], np.broadcast_to(cov_X, (len(s), 6, 6))])
         P, cov, good = refine_points(
             cam, P_new, np.tile(np.arange(len(s)), 2), R_cm, t_cm, two_obs, np.ones(2 * len(s), dtype=bool),
-            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows, self._sigma_d_per_px,
+            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows[self.mode], self._sigma_d_per_px,
         )  # fmt: skip
         s = s[good]
         m.P_m[s], m.cov_m[s], m.is_map[s] = P[good], cov[good], True
@@ -414,7 +413,7 @@ class LongRangeStereoVO:
         P, cov, good = refine_points(
             cam, m.P_m[slots_used], index, np.concatenate(R_cm)[use], np.concatenate(t_cm)[use],
             np.concatenate(obs)[use], np.concatenate(has_right)[use], c.sigma_px, c.huber_k, c.ba_iterations,
-            np.concatenate(pose_cov)[use], self._sigma_d_rows, self._sigma_d_per_px,
+            np.concatenate(pose_cov)[use], self._sigma_d_rows[self.mode], self._sigma_d_per_px,
         )  # fmt: skip
         s = slots_used[good]
         m.P_m[s], m.cov_m[s] = P[good], cov[good]
@@ -437,6 +436,15 @@ def match_new_features(
         left, right, uv, np.full(n, -1.0), np.full(n, c.max_disparity_px), c.stereo_patch_radius_px, c.min_zncc,
         c.min_texture_grey, subpixel or c.subpixel,
     )  # fmt: skip
+
+
+def _row_sigma(c: VoConfig, mode: str) -> float | None:
+    """The u_r row's disparity sigma in ``mode`` (``camera.pixel_noise_cov``); None: rows independent of u_l."""
+    if mode == "long_range" and c.long_range_right_row_noise is not None:
+        rows, sigma = c.long_range_right_row_noise, c.long_range_stereo_sigma_d_px or c.stereo_sigma_d_px
+    else:
+        rows, sigma = c.right_row_noise, c.stereo_sigma_d_px
+    return sigma if rows == "disparity" else None
 
 
 def _validate(frame: StereoFrame) -> None:

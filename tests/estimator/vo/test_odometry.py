@@ -178,6 +178,36 @@ def test_disparity_right_row_is_wired_through_the_vo(high_sequence: SyntheticSeq
         load(VoConfig, {"right_row_noise": "white"})
 
 
+def test_long_range_matcher_model_applies_in_long_range_mode_only(
+    low_sequence: SyntheticSequence, high_sequence: SyntheticSequence
+) -> None:
+    """The ``long_range_*`` keys leave the stereo-mode VO (10 m) byte for byte as it was, change the answers where
+    it tracks in long-range mode (150 m) and keep them accurate; a bad value is refused with the key named."""
+    base = VoConfig(relative_to="previous_frame")
+    lr = dataclasses.replace(
+        base, long_range_right_row_noise="disparity", long_range_stereo_sigma_d_px=0.08, long_range_subpixel="bspline"
+    )
+    vo_low, low_base, _ = _run(low_sequence, base)
+    _, low_lr, _ = _run(low_sequence, lr)
+    assert vo_low.mode == "stereo"
+    for a, b in zip(low_base, low_lr, strict=True):
+        assert (a is None and b is None) or (a.p_c0c1_m.tobytes(), a.cov.tobytes()) == (
+            b.p_c0c1_m.tobytes(),
+            b.cov.tobytes(),
+        )
+    vo_high, high_base, _ = _run(high_sequence, base)
+    _, high_lr, s = _run(high_sequence, lr)
+    assert vo_high.mode == "long_range"
+    assert any(a.p_c0c1_m.tobytes() != b.p_c0c1_m.tobytes() for a, b in zip(high_lr[1:], high_base[1:], strict=True))
+    assert s["rel_trans"] < 0.05 and s["rot_deg"] < 0.05
+    assert 0.5 < s["nees"] < 15.0
+    for key, bad in (("long_range_subpixel", "cubic"), ("long_range_right_row_noise", "white")):
+        with pytest.raises(ConfigError, match=key):
+            load(VoConfig, {key: bad})
+    with pytest.raises(ConfigError, match="long_range_stereo_sigma_d_px"):
+        load(VoConfig, {"long_range_stereo_sigma_d_px": 0.0})
+
+
 def test_disparity_sigma_growth_is_wired_through_the_vo(low_sequence: SyntheticSequence) -> None:
     """``stereo_sigma_d_per_px`` reaches the stereo-mode VO at 10 m (disparities of 10-20 px: other answers than
     without it), keeps it accurate, and a negative value is refused with the key named."""
