@@ -58,7 +58,7 @@ class LongRangeStereoVO:
         # None, independent rows), the tracking parameters and the sub-pixel refinement (``VoConfig.long_range_*``)
         self._sigma_d_per_px = c.stereo_sigma_d_per_px
         self._sigma_d_rows = {mode: _row_sigma(c, mode) for mode in MODES}
-        self._subpixel = {"stereo": c.subpixel, "long_range": c.long_range_subpixel or c.subpixel}
+        self._subpixel = {mode: _in_mode(mode, c.long_range_subpixel) or c.subpixel for mode in MODES}
         shared = (c.sigma_px, c.huber_k, c.reprojection_weight, c.lm_iterations, c.min_variance_factor)
         self._params = {
             mode: TrackingParams(*shared, c.prior_in_estimate, self._sigma_d_rows[mode], self._sigma_d_per_px)
@@ -438,12 +438,15 @@ def match_new_features(
     )  # fmt: skip
 
 
+def _in_mode(mode: str, long_range_value: float | str | None) -> float | str | None:
+    """A ``VoConfig.long_range_*`` value where it applies in ``mode``; None: the stereo-mode key's value."""
+    return long_range_value if mode == "long_range" else None
+
+
 def _row_sigma(c: VoConfig, mode: str) -> float | None:
     """The u_r row's disparity sigma in ``mode`` (``camera.pixel_noise_cov``); None: rows independent of u_l."""
-    if mode == "long_range" and c.long_range_right_row_noise is not None:
-        rows, sigma = c.long_range_right_row_noise, c.long_range_stereo_sigma_d_px or c.stereo_sigma_d_px
-    else:
-        rows, sigma = c.right_row_noise, c.stereo_sigma_d_px
+    rows = _in_mode(mode, c.long_range_right_row_noise) or c.right_row_noise
+    sigma = _in_mode(mode, c.long_range_stereo_sigma_d_px) or c.stereo_sigma_d_px
     return sigma if rows == "disparity" else None
 
 
