@@ -1,4 +1,5 @@
-"""A campaign's figures from its run folders: statistics over seeds, Monte Carlo NEES, gates on a statistic.
+"""A campaign's figures from its run folders: statistics over seeds, Monte Carlo NEES, gates on a statistic
+with the bootstrap interval of that statistic (how far another draw of as many seeds could move it).
 
 Everything here is computed from the files of finished run folders (metrics.json, ``<variant>.tum``,
 ``<variant>.cov.csv``, ``ground_truth.tum``), so the figures do not depend on which backend ran a job,
@@ -34,6 +35,8 @@ METRICS = (
     "truth.paper.ate_rmse_m",
 )
 NEES_GRID_HZ = 1.0  # the ensemble NEES is taken on a 1 Hz grid (consecutive 100 Hz samples say little more)
+BOOTSTRAP_RESAMPLES = 4000  # resamples of the seeds behind a gate's interval, from a fixed generator
+BOOTSTRAP_MIN_SEEDS = 5  # under this many seeds a resampled statistic says nothing useful: no interval
 
 
 def read_campaign(folder: Path) -> dict:
@@ -47,10 +50,32 @@ def read_campaign(folder: Path) -> dict:
 
 def statistic(values: Sequence[float], stat: str) -> float:
     """``median``, ``mean``, ``min``, ``max`` or ``pNN`` (the NN-th percentile, linear interpolation)."""
-    v = np.asarray(values, float)
+    return float(_statistic_of_rows(np.asarray(values, float)[None, :], stat)[0])
+
+
+def _statistic_of_rows(v: np.ndarray, stat: str) -> np.ndarray:
+    """``statistic`` of each row of ``v``."""
     if stat.startswith("p"):
-        return float(np.percentile(v, float(stat[1:])))
-    return float({"median": np.median, "mean": np.mean, "min": np.min, "max": np.max}[stat](v))
+        return np.percentile(v, float(stat[1:]), axis=1)
+    return {"median": np.median, "mean": np.mean, "min": np.min, "max": np.max}[stat](v, axis=1)
+
+
+def bootstrap_interval(values: Sequence[float], stat: str, level: float = 0.95) -> list[float] | None:
+    """The percentile-bootstrap interval of ``statistic(values, stat)``: the seeds resampled with replacement
+    BOOTSTRAP_RESAMPLES times (a fixed generator: the same values give the same interval), the central ``level``
+    of the resampled statistics. None under BOOTSTRAP_MIN_SEEDS values.
+
+    It is how far the statistic could land on another draw of as many seeds, so a gate whose threshold lies
+    inside it passes or fails by the luck of the seeds (the share of k-seed subsets that fail is
+    ``scenarios.campaign.seed_luck``'s). Its ends are resampled statistics: over ten seeds a median takes few
+    values, so an end can sit one of them further out under another generator."""
+    v = np.asarray(values, float)
+    if len(v) < BOOTSTRAP_MIN_SEEDS:
+        return None
+    rows = np.random.default_rng(0).integers(0, len(v), size=(BOOTSTRAP_RESAMPLES, len(v)))
+    resampled = _statistic_of_rows(v[rows], stat)
+    tail = 50.0 * (1.0 - level)
+    return [float(x) for x in np.percentile(resampled, [tail, 100.0 - tail])]
 
 
 def summary(per_seed: Mapping[int, float | None]) -> dict:
@@ -95,7 +120,12 @@ def results(docs: Mapping[int, Mapping]) -> dict:
 
 
 def campaign_gates(setting: str, gates: Sequence[Gate], docs: Mapping[int, Mapping]) -> list[dict]:
-    """Each gate on its statistic (``gate.stat``) of the per-seed values; a seed without a value fails it."""
+    """Each gate on its statistic (``gate.stat``) of the per-seed values; a seed without a value fails it.
+
+    Beside the verdict: ``interval_95``, the statistic's bootstrap interval over the seeds
+    (``bootstrap_interval``), and ``decisive``, whether the whole interval gives the verdict (None without an
+    interval). An undecided gate still passes or fails on its value; the flag says how much that verdict
+    owes to the seeds drawn."""
     out = []
     for gate in gates:
         per_seed: dict[int, float | None] = {}
@@ -107,6 +137,10 @@ def campaign_gates(setting: str, gates: Sequence[Gate], docs: Mapping[int, Mappi
         vals = list(per_seed.values())
         value = None if not vals or any(v is None for v in vals) else statistic(vals, gate.stat)
         ok = value is not None and passes(value, gate.threshold, gate.comparison)
+        interval = None if value is None else bootstrap_interval(vals, gate.stat)
+        decisive = None
+        if interval is not None:
+            decisive = all(passes(end, gate.threshold, gate.comparison) == ok for end in interval)
         result = {
             "setting": setting,
             "variant": gate.variant,
@@ -118,13 +152,22 @@ def campaign_gates(setting: str, gates: Sequence[Gate], docs: Mapping[int, Mappi
             "threshold": gate.threshold,
             "comparison": gate.comparison,
             "passed": bool(ok),
+            "interval_95": interval,
+            "decisive": decisive,
             "per_seed": {str(s): v for s, v in sorted(per_seed.items())},
         }
         if gate.ratio_to is not None:
             result["ratio_to"] = gate.ratio_to
-        result["message"] = f"[{setting}] " + format_gate(result)
+        result["message"] = f"[{setting}] " + format_gate(result) + _interval_note(interval, decisive)
         out.append(result)
     return out
+
+
+def _interval_note(interval: list[float] | None, decisive: bool | None) -> str:
+    if interval is None:
+        return ""
+    verdict = "decisive" if decisive else "undecided: the threshold lies inside it"
+    return f" (95 % bootstrap interval {interval[0]:.4g} to {interval[1]:.4g}, {verdict})"
 
 
 def monte_carlo_nees(

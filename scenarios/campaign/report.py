@@ -97,11 +97,35 @@ def _gates(gates: list[Mapping]) -> list[str]:
                 g["stat"],
                 _f(g["value"]),
                 f"{op} {g['threshold']:.4g}",
+                _interval(g),
                 per,
             ]
         )
-    header = ["", "setting", "variant", "window", "metric", "truth", "stat", "value", "threshold", "per seed"]
-    return ["## Gates (on a statistic across seeds)", "", *_table(header, rows)]
+    header = [
+        "",
+        "setting",
+        "variant",
+        "window",
+        "metric",
+        "truth",
+        "stat",
+        "value",
+        "threshold",
+        "95 % interval",
+        "per seed",
+    ]
+    note = (
+        "95 % interval: the statistic's bootstrap interval over the seeds (resampled with replacement). Where the"
+        " threshold lies inside it (*undecided*), the verdict owes as much to the seeds drawn as to the code."
+    )
+    return ["## Gates (on a statistic across seeds)", "", note, "", *_table(header, rows)]
+
+
+def _interval(g: Mapping) -> str:
+    iv = g.get("interval_95")
+    if iv is None:
+        return "—"
+    return f"{_f(iv[0])}–{_f(iv[1])}" + ("" if g.get("decisive") else " *undecided*")
 
 
 def render_campaign_report(doc: Mapping, plots: Iterable[str] = ()) -> str:

@@ -9,7 +9,15 @@ from evaluation.gates import Gate
 from evaluation.synthetic import random_walk_track
 from evaluation.trajectory_io import write_estimate, write_ground_truth
 from measurements import EstimateTrack
-from scenarios.campaign.aggregate import campaign_gates, monte_carlo_nees, results, statistic, summary
+from scenarios.campaign.aggregate import (
+    BOOTSTRAP_MIN_SEEDS,
+    bootstrap_interval,
+    campaign_gates,
+    monte_carlo_nees,
+    results,
+    statistic,
+    summary,
+)
 
 
 def test_statistics_and_summary() -> None:
@@ -43,10 +51,40 @@ def test_results_per_variant_window_metric_and_gates_on_a_statistic() -> None:
     assert (median["value"], median["passed"]) == (2.0, True) and median["per_seed"] == {"1": 1.0, "2": 3.0, "3": 2.0}
     assert (worst["value"], worst["passed"]) == (3.0, False)
     assert paper["value"] == pytest.approx(0.6) and paper["passed"] and paper["truth"] == "paper"
-    assert median["message"] == "[base] PASS ekf/gps_outage median(rmse_m.x) = 2 <= 2.5"
+    assert median["message"] == "[base] PASS ekf/gps_outage median(rmse_m.x) = 2 <= 2.5"  # 3 seeds: no interval
+    assert median["interval_95"] is None and median["decisive"] is None
     # A seed without the value (a run not scored against the paper's truth) fails the gate, whatever the others.
     (missing,) = campaign_gates("base", gates[2:], {**docs, 4: _doc(0.1)})
     assert missing["value"] is None and not missing["passed"] and missing["per_seed"]["4"] is None
+
+
+def test_bootstrap_interval_of_a_statistic_repeats_and_covers_its_population_value() -> None:
+    rng = np.random.default_rng(3)
+    vals = rng.lognormal(0.0, 0.5, size=10).tolist()
+    lo, hi = bootstrap_interval(vals, "median")
+    assert lo < statistic(vals, "median") < hi and bootstrap_interval(vals, "median") == [lo, hi]
+    assert bootstrap_interval(vals[: BOOTSTRAP_MIN_SEEDS - 1], "median") is None
+    assert bootstrap_interval([2.0] * 10, "p90") == [2.0, 2.0]
+    # Over many draws of ten seeds from one population the 95 % interval of the median holds the population
+    # median about 95 % of the time (94.5 % over 2,000 such draws; 300 here).
+    draws = rng.lognormal(0.0, 0.5, size=(300, 10))
+    cover = np.mean([lo <= 1.0 <= hi for lo, hi in (bootstrap_interval(d.tolist(), "median") for d in draws)])
+    assert 0.90 <= cover <= 0.995, cover
+
+
+def test_a_gate_says_whether_its_interval_decides_it() -> None:
+    tight = {s: _doc(1.0 + 0.01 * s) for s in range(1, 11)}  # x 1.01-1.10
+    spread = {s: _doc(x) for s, x in enumerate([0.3, 0.5, 0.8, 1.0, 1.2, 1.4, 2.0, 3.0, 5.0, 8.0], 1)}
+    gate = Gate("ekf", "gps_outage", "rmse_m.x", 1.5)
+    (sure,) = campaign_gates("base", [gate], tight)
+    (luck,) = campaign_gates("base", [gate], spread)
+    assert sure["passed"] and sure["decisive"] and sure["interval_95"][1] <= 1.10
+    assert sure["message"].endswith(", decisive)")
+    assert luck["passed"] and luck["decisive"] is False  # median 1.3 passes, but 1.5 lies inside its interval
+    lo, hi = luck["interval_95"]
+    assert lo < 1.3 < 1.5 < hi and "undecided: the threshold lies inside it" in luck["message"]
+    (fails,) = campaign_gates("base", [Gate("ekf", "gps_outage", "rmse_m.x", 0.9)], tight)
+    assert not fails["passed"] and fails["decisive"]  # failed, and would on any resample
 
 
 def _runs(tmp_path, n_seeds: int, scale: float) -> dict[int, object]:
