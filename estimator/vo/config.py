@@ -71,6 +71,11 @@ class VoConfig:
     prior_floor_sigma_rad: float = field(default=5e-4, metadata=_r(0.0, None))  # so it never pins the pose
     # mode switch and keyframes (Sec. 3.1)
     long_range_depth_ratio: float = field(default=100.0, metadata=_r(1.0, None))  # median depth / baseline
+    # Which depth the ratio takes: the median (0.5, the paper's "current baseline-depth ratio"), or a lower quantile
+    # q, so that a frame is long range only where a share 1 - q of its points is far. Low over the ground with the
+    # horizon in view (at rest, tilted turns, landing) most features sit on the far skyline and the median says
+    # long range although a third or more are near enough for static stereo (docs/tuning.md, "horizon frames").
+    long_range_depth_quantile: float = field(default=0.5, metadata=_r(0.05, 0.5))
     stereo_min_disparity_px: float = field(default=3.0, metadata=_r(0.0, None))  # direct triangulation, stereo mode
     static_min_disparity_px: float = field(default=0.5, metadata=_r(0.0, None))  # long_range=False
     stereo_keyframe_interval: int = field(default=4, metadata=_r(1, None))

@@ -153,8 +153,9 @@ class LongRangeStereoVO:
             if c.long_range:
                 self._filter_candidates(cam, keep, T_mc, obs, disparity)
         depth = (m.P_m[keep] @ res.R_cm.T + res.t_cm)[:, 2]
-        median_depth = float(np.median(depth[m.is_map[keep]])) if m.is_map[keep].any() else float(np.median(depth))
-        self._set_mode(median_depth / cam.baseline_m)
+        depth = depth[m.is_map[keep]] if m.is_map[keep].any() else depth
+        median_depth = float(np.median(depth))
+        self._set_mode(_depth_quantile(depth, c.long_range_depth_quantile) / cam.baseline_m)
         self._frames_since_kf += 1
         n_new = 0
         keyframe = self._need_keyframe(len(keep), T_mc, median_depth)
@@ -327,8 +328,9 @@ class LongRangeStereoVO:
         else:
             if initial:
                 good = d[finite]
-                ratio = cam.fx_px / np.median(good) if len(good) and np.median(good) > 0 else np.inf
-                self._set_mode(ratio)
+                # depth quantile q is the disparity quantile 1 - q (d = f_x B / z)
+                d_q = _depth_quantile(good, 1.0 - c.long_range_depth_quantile) if len(good) else 0.0
+                self._set_mode(cam.fx_px / d_q if d_q > 0 else np.inf)
             direct = finite & (d >= c.stereo_min_disparity_px) & (self.mode == "stereo")
             candidate = finite & ~direct
         rows = np.flatnonzero(direct | candidate)[: m.free_count()]
@@ -436,6 +438,11 @@ def match_new_features(
         left, right, uv, np.full(n, -1.0), np.full(n, c.max_disparity_px), c.stereo_patch_radius_px, c.min_zncc,
         c.min_texture_grey, subpixel or c.subpixel,
     )  # fmt: skip
+
+
+def _depth_quantile(values: np.ndarray, q: float) -> float:
+    """The q-quantile of ``values``; np.median's own value at 0.5 (the default's bytes)."""
+    return float(np.median(values)) if q == 0.5 else float(np.quantile(values, q))
 
 
 def _in_mode(mode: str, long_range_value: float | str | None) -> float | str | None:

@@ -219,3 +219,29 @@ def test_disparity_sigma_growth_is_wired_through_the_vo(low_sequence: SyntheticS
     assert 0.3 < s["nees"] < 15.0
     with pytest.raises(ConfigError, match="stereo_sigma_d_per_px"):
         load(VoConfig, {"stereo_sigma_d_per_px": -0.01})
+
+
+def test_depth_quantile_keeps_a_skyline_over_near_ground_in_stereo_mode(
+    low_sequence: SyntheticSequence, high_sequence: SyntheticSequence
+) -> None:
+    """A frame whose upper two thirds see far ground (150 m: disparities under 0.7 px) and whose lower third sees
+    ground 10 m away (10-20 px), as a low camera with the horizon in view does: the median depth says long range
+    (the paper's rule, the default), the 25 % depth quantile says stereo, where the near third is triangulated
+    directly. Rows are stitched whole, so each row's stereo geometry is its own scene's."""
+    near, far = low_sequence.frames[0], high_sequence.frames[0]
+    cut = 2 * far.left.shape[0] // 3
+    frame = dataclasses.replace(
+        far,
+        left=np.vstack([far.left[:cut], near.left[cut:]]),
+        right=np.vstack([far.right[:cut], near.right[cut:]]),
+    )
+    modes = {}
+    for q in (0.5, 0.25):
+        vo = LongRangeStereoVO(VoConfig(long_range_depth_quantile=q))
+        vo.process(frame, None)
+        modes[q] = vo.mode
+        n_direct = int(vo.map.is_map[vo.map.alive].sum())
+        assert (n_direct > 0) == (q == 0.25), (q, n_direct)  # static-stereo points only in stereo mode
+    assert modes == {0.5: "long_range", 0.25: "stereo"}
+    with pytest.raises(ConfigError, match="long_range_depth_quantile"):
+        load(VoConfig, {"long_range_depth_quantile": 0.6})
