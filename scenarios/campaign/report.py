@@ -116,7 +116,7 @@ def _gates(gates: list[Mapping]) -> list[str]:
     ]
     note = (
         "95 % interval: the statistic's bootstrap interval over the seeds (resampled with replacement). Where the"
-        " threshold lies inside it (*undecided*), the verdict owes as much to the seeds drawn as to the code."
+        " threshold lies inside it (*undecided*), another draw of as many seeds could give the other verdict."
     )
     return ["## Gates (on a statistic across seeds)", "", note, "", *_table(header, rows)]
 
