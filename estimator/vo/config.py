@@ -74,7 +74,8 @@ class VoConfig:
     # Which depth the ratio takes: the median (0.5, the paper's "current baseline-depth ratio"), or a lower quantile
     # q, so that a frame is long range only where a share 1 - q of its points is far. Low over the ground with the
     # horizon in view (at rest, tilted turns, landing) most features sit on the far skyline and the median says
-    # long range although a third or more are near enough for static stereo (docs/tuning.md, "horizon frames").
+    # long range although some are near enough for static stereo (docs/tuning.md, "Horizon frames": 0.25 fails
+    # ci_low_altitude's z gate, so the default stays the median).
     long_range_depth_quantile: float = field(default=0.5, metadata=_r(0.05, 0.5))
     stereo_min_disparity_px: float = field(default=3.0, metadata=_r(0.0, None))  # direct triangulation, stereo mode
     static_min_disparity_px: float = field(default=0.5, metadata=_r(0.0, None))  # long_range=False
