@@ -34,7 +34,10 @@ def test_ci_scenario_passes_its_gates_on_the_median_of_10_seeds(name: str, tmp_p
     out = tmp_path / name
     rc = campaign_main([name, "--seeds", CI_SEEDS, "--jobs", "2", "--out", str(out)])
     summary = capsys.readouterr().out
-    print(summary)  # shown by pytest on failure: every gate line with its median
+    with capsys.disabled():  # in the CI log, pass or fail: every gate line with its median and its interval
+        gate_lines = [line for line in summary.splitlines() if "] PASS " in line or "] FAIL " in line]
+        print(f"\n{name}, ten seeds:", *gate_lines, sep="\n")
+    print(summary)  # shown by pytest on failure: the whole campaign's output
     doc = json.loads((out / "campaign.json").read_text())
     assert doc["gates"], f"{name} has no gates"
     assert all(g["stat"] == "median" for g in doc["gates"])
