@@ -51,8 +51,9 @@ class VoConfig:
     # The same three in long-range mode only (Sec. 3.1: disparities of about a pixel) where given; null: as above.
     # long_range_stereo_sigma_d_px sets the rows' sigma (a long-range frame adds no static-stereo point). With
     # disparity, 0.08 px and bspline there, gps_outage_500s x is 5.95 against 14.35 m over ten seeds (better on all
-    # ten), but the low ci_* flights flip to long-range mode for a few frames (tilted turns; the ground at rest,
-    # nearer than the matcher's range) and ci_outage x is worse on 10 of 10 seeds: off (docs/tuning.md)
+    # ten), but the low ci_* flights flip to long-range mode for a few frames (at rest, tilted turns, landing: the
+    # skyline is most of what they see, where the matcher's sigma is 0.15-0.26 px) and ci_outage x is worse on 10 of
+    # 10 seeds: off (docs/tuning.md, "Horizon frames")
     long_range_right_row_noise: str | None = field(
         default=None, metadata={"choices": ("independent", "disparity", None)}
     )
