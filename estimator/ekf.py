@@ -273,8 +273,9 @@ class Ekf:
 
     def predict_relative_pose(self, t_from_s: float, t_to_s: float) -> RelativePose | None:
         """IMU-integral prior for the VO: camera pose at t_to in the camera at t_from (the clone), with
-        covariance H P H^T (Eq. 34), in the VO's own scale where the VO-scale state is on; None if the clone
-        is not at ``t_from_s`` or the time is unknown."""
+        covariance H P H^T (Eq. 34), in the VO's own scale where the VO-scale state is on, and the height above
+        the nav origin at t_to (``VoConfig.long_range_min_height_m``); None if the clone is not at ``t_from_s``
+        or the time is unknown."""
         xp = self.state_at(t_to_s)
         if xp is None:
             return None
@@ -283,7 +284,7 @@ class Ekf:
             return None
         dR, p_b, H = predicted_measurement(x)
         R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, p_b, H.dot(P).dot(H.T))
-        return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior")
+        return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior", height_m=-float(x.p_nb[2]))
 
     def state_at(self, t_s: float) -> tuple[NavState, np.ndarray] | None:
         """(x, P) at ``t_s``: re-integrated inside the buffer, extrapolated with the last sample beyond it."""

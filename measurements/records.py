@@ -93,6 +93,7 @@ class RelativePose:
     t_arrival_s: float | None = None  # None: available at t_to_s
     mode: str = "stereo"  # "stereo", "long_range", "ideal"
     counts: dict[str, int] = field(default_factory=dict)  # features, matches, inliers, map_points
+    height_m: float | None = None  # an EKF prior's: the body's height above the nav origin at t_to_s [m]
 
     @property
     def arrival_s(self) -> float:

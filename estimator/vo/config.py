@@ -59,6 +59,11 @@ class VoConfig:
     )
     long_range_stereo_sigma_d_px: float | None = field(default=None, metadata=_r(1e-3, None))
     long_range_subpixel: str | None = field(default=None, metadata={"choices": ("linear", "bspline", None)})
+    # Those three only where the EKF's prior puts the camera at least this high above the nav origin (take-off), m;
+    # below, a long-range frame keeps stereo mode's model: there the near ground fills the lower image, so only a
+    # scene of far silhouettes (skyline, tree lines, whose disparity sigma is 2-3x terrain's) makes a frame long
+    # range. 0: everywhere (with no prior, a frame counts as below a minimum)
+    long_range_min_height_m: float = field(default=0.0, metadata=_r(0.0, None))
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
     # estimate (the paper's blend, weight w = reprojection_weight). On: the vision-only answer (false, issue 11

@@ -73,6 +73,7 @@ class LongRangeStereoVO:
         self._frames_since_kf = 0
         self._kf_landmarks = 0
         self._kf_p_m = np.zeros(3)
+        self._below_model_height = False
 
     # ------------------------------------------------------------------ public
     @property
@@ -86,6 +87,7 @@ class LongRangeStereoVO:
         if prior is not None and abs(prior.t_from_s - self._anchor[0]) > 1e-6:
             raise ValueError(f"prior.t_from_s {prior.t_from_s!r}: a prior starts at anchor_t_s {self._anchor[0]!r}")
         self.frames += 1
+        self._below_model_height = _below(prior, self.config.long_range_min_height_m)
         cam = StereoCamera.from_calibration(frame.calib)
         tracked, out = (False, None) if self._prev_left is None else self._track(frame, cam, prior)
         if not tracked:
@@ -139,8 +141,9 @@ class LongRangeStereoVO:
             return lost
         with self._timer("optimisation"):
             res = track_pose(
-                cam, m.P_m[idx], obs, has_right, R0, t0, self._params[self.mode], m.cov_m[idx], pose_prior, c.long_range
-            )
+                cam, m.P_m[idx], obs, has_right, R0, t0, self._params[self._model], m.cov_m[idx], pose_prior,
+                c.long_range,
+            )  # fmt: skip
         n_inliers = int(res.inliers.sum())
         if n_inliers < c.min_inliers or not np.all(np.isfinite(res.cov)):
             return lost
@@ -209,10 +212,16 @@ class LongRangeStereoVO:
             d_hi = np.clip(d_pred + margin, 0.0, c.max_disparity_px)
             disparity = match_rows(
                 frame.left, frame.right, uv, d_lo, d_hi, c.stereo_patch_radius_px, c.min_zncc, c.min_texture_grey,
-                self._subpixel[self.mode],
+                self._subpixel[self._model],
             )  # fmt: skip
         has_right = np.isfinite(disparity)
         return idx, np.column_stack([uv, uv[:, 0] - np.nan_to_num(disparity)]), has_right, disparity
+
+    @property
+    def _model(self) -> str:
+        """The mode whose matcher model (``VoConfig.long_range_*``) this frame uses: stereo mode's in a long-range
+        frame below ``long_range_min_height_m``."""
+        return "stereo" if self._below_model_height else self.mode
 
     def _set_mode(self, depth_baseline_ratio: float) -> None:
         """Sec. 3.1: long-range (monocular-like) mode when the depth-to-baseline ratio is large."""
@@ -292,7 +301,7 @@ class LongRangeStereoVO:
         with self._timer("detection"):
             new_uv = detect_new_features(frame.left, m.uv[keep], c)
         with self._timer("stereo_matching"):
-            d = match_new_features(frame.left, frame.right, new_uv, c, self._subpixel[self.mode])
+            d = match_new_features(frame.left, frame.right, new_uv, c, self._subpixel[self._model])
         with self._timer("mapping"):
             new = self._add_landmarks(cam, T_mc, cov_X, kf_id, new_uv, d, initial)
             m.keyframes.append(
@@ -386,7 +395,7 @@ class LongRangeStereoVO:
         pose_cov = np.concatenate([m.anchor_cov_X[s], np.broadcast_to(cov_X, (len(s), 6, 6))])
         P, cov, good = refine_points(
             cam, P_new, np.tile(np.arange(len(s)), 2), R_cm, t_cm, two_obs, np.ones(2 * len(s), dtype=bool),
-            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows[self.mode], self._sigma_d_per_px,
+            c.sigma_px, c.huber_k, c.ba_iterations, pose_cov, self._sigma_d_rows[self._model], self._sigma_d_per_px,
         )  # fmt: skip
         s = s[good]
         m.P_m[s], m.cov_m[s], m.is_map[s] = P[good], cov[good], True
@@ -415,7 +424,7 @@ class LongRangeStereoVO:
         P, cov, good = refine_points(
             cam, m.P_m[slots_used], index, np.concatenate(R_cm)[use], np.concatenate(t_cm)[use],
             np.concatenate(obs)[use], np.concatenate(has_right)[use], c.sigma_px, c.huber_k, c.ba_iterations,
-            np.concatenate(pose_cov)[use], self._sigma_d_rows[self.mode], self._sigma_d_per_px,
+            np.concatenate(pose_cov)[use], self._sigma_d_rows[self._model], self._sigma_d_per_px,
         )  # fmt: skip
         s = slots_used[good]
         m.P_m[s], m.cov_m[s] = P[good], cov[good]
@@ -443,6 +452,14 @@ def match_new_features(
 def _depth_quantile(values: np.ndarray, q: float) -> float:
     """The q-quantile of ``values``; np.median's own value at 0.5 (the default's bytes)."""
     return float(np.median(values)) if q == 0.5 else float(np.quantile(values, q))
+
+
+def _below(prior: RelativePose | None, min_height_m: float) -> bool:
+    """Whether the prior puts the camera below ``min_height_m`` above the nav origin; with a minimum, a frame
+    without the EKF's height (no prior: the first frame, a restart) counts as below."""
+    if min_height_m <= 0.0:
+        return False
+    return prior is None or prior.height_m is None or prior.height_m < min_height_m
 
 
 def _in_mode(mode: str, long_range_value: float | str | None) -> float | str | None:

@@ -82,6 +82,13 @@ def test_stereo_frames_go_through_odometry_with_prior_and_clone_rule(every: int)
         assert float(d @ np.linalg.solve(prior.cov, d)) < 50.0  # the IMU prior is consistent with the truth
     if every > 1:
         assert any(a != odo.calls[k - 1][0] for k, (_, _, a) in enumerate(priors) if k)  # anchors held over frames
+    # the prior carries the EKF's height above the nav origin (NED: minus down), that of the estimate at its time
+    # up to the updates that came after the prior
+    t_track, p_track = result.track.t_s, result.track.p_nb_m
+    heights = np.array([prior.height_m for _, prior, _ in priors])
+    k = np.minimum(np.searchsorted(t_track, [t for t, _, _ in priors]), len(t_track) - 1)
+    assert np.abs(heights + p_track[k, 2]).max() < 0.3
+    assert np.ptp(heights) > 1.0
     vo = [u for u in result.updates if u.sensor == "vo"]
     assert sum(u.accepted for u in vo) > 60 // every
     assert not any(u.reason == "clone_mismatch" for u in vo[2:])

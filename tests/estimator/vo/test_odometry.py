@@ -18,7 +18,7 @@ from measurements import so3
 from measurements.config import ConfigError, load
 
 
-def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, frames=None):
+def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, frames=None, height_m=None):
     vo = LongRangeStereoVO(config)
     rng = np.random.default_rng(5)
     frames = frames if frames is not None else seq.frames
@@ -28,7 +28,7 @@ def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, fra
         prior, a = None, vo.anchor_t_s
         if with_prior and a is not None:
             T_ak = np.linalg.inv(seq.T_wc[index[a]]) @ seq.T_wc[k]
-            prior = noisy_prior(T_ak, a, frame.t_s, 0.05, 0.002, rng)
+            prior = dataclasses.replace(noisy_prior(T_ak, a, frame.t_s, 0.05, 0.002, rng), height_m=height_m)
         out = vo.process(frame, prior)
         outs.append(out)
         if out is None:
@@ -206,6 +206,30 @@ def test_long_range_matcher_model_applies_in_long_range_mode_only(
             load(VoConfig, {key: bad})
     with pytest.raises(ConfigError, match="long_range_stereo_sigma_d_px"):
         load(VoConfig, {"long_range_stereo_sigma_d_px": 0.0})
+
+
+def test_long_range_matcher_model_waits_for_the_minimum_height(high_sequence: SyntheticSequence) -> None:
+    """With ``long_range_min_height_m``, a long-range frame uses the ``long_range_*`` model only where the prior's
+    height reaches the minimum: below it (or with no prior) the VO gives the answers of stereo mode's model, byte
+    for byte; above it those of the model without a minimum. A negative minimum is refused with the key named."""
+    base = VoConfig(relative_to="previous_frame")
+    lr = dataclasses.replace(
+        base, long_range_right_row_noise="disparity", long_range_stereo_sigma_d_px=0.08, long_range_subpixel="bspline"
+    )
+    gated = dataclasses.replace(lr, long_range_min_height_m=22.0)
+
+    def answers(config: VoConfig, with_prior: bool, height_m: float | None) -> list[bytes]:
+        vo, outs, _ = _run(high_sequence, config, with_prior=with_prior, height_m=height_m)
+        assert vo.mode == "long_range"
+        return [b"" if o is None else o.p_c0c1_m.tobytes() + o.cov.tobytes() for o in outs]
+
+    assert answers(gated, True, 21.9) == answers(base, True, 21.9)
+    assert answers(gated, False, None) == answers(base, False, None)  # no prior: no height, below
+    above = answers(gated, True, 150.0)
+    assert above == answers(lr, True, 150.0)
+    assert above != answers(base, True, 150.0)
+    with pytest.raises(ConfigError, match="long_range_min_height_m"):
+        load(VoConfig, {"long_range_min_height_m": -1.0})
 
 
 def test_disparity_sigma_growth_is_wired_through_the_vo(low_sequence: SyntheticSequence) -> None:
