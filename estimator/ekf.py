@@ -82,7 +82,11 @@ class Ekf:
         self.helper = StateHelper(config.imu, *self._helper_args)
         self._baro_bias_sigma_m = b.bias_sigma_m if b.bias_state else 0.0
         self._vo_scale_sigma = v.scale_sigma if v.scale_state else 0.0
-        self._vo_scale_walk = (scale_rw, v.scale_random_walk_per_sqrt_s_per_m if v.scale_state else 0.0)
+        self._vo_scale_walk = (
+            scale_rw,
+            v.scale_random_walk_per_sqrt_s_per_m if v.scale_state else 0.0,
+            v.scale_random_walk_from_height_m,
+        )
         self._gps_bias_sigma_m = gps_bias[0]
         self.counters: dict[str, int] = {}
         self.updates: list[UpdateRecord] = []  # final records (committed when their step leaves the buffer)
@@ -467,12 +471,13 @@ class Ekf:
         return (*helper.clone(x, P), rec)
 
     def _vo_scale_walk_with_height(self, x: NavState, P: np.ndarray, t_s: float) -> np.ndarray:
-        """P with the VO-scale walk's height-dependent part added since the clone (``scale_walk_extra_var``)."""
-        q0, q1 = self._vo_scale_walk
+        """P with the VO-scale walk's height-dependent part added since the clone (``scale_walk_extra_var``, the
+        height counted from ``scale_random_walk_from_height_m``)."""
+        q0, q1, h0 = self._vo_scale_walk
         if q1 == 0.0:
             return P
         P = P.copy()
-        P[IDX.s_vo, IDX.s_vo] += scale_walk_extra_var(q0, q1, -float(x.p_nb[2]), t_s - x.t_clone_s)
+        P[IDX.s_vo, IDX.s_vo] += scale_walk_extra_var(q0, q1, -float(x.p_nb[2]) - h0, t_s - x.t_clone_s)
         return P
 
     def _trim(self) -> None:

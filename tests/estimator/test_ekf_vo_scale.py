@@ -56,7 +56,7 @@ def test_scale_walk_extra_variance_is_the_rest_of_the_height_dependent_walk() ->
     assert scale_walk_extra_var(q0, q1, 100.0, -1e-9) == 0.0
 
 
-def _scale_sigmas(q1: float) -> tuple[np.ndarray, np.ndarray]:
+def _scale_sigmas(q1: float, from_height_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(height above the nav origin [m], sigma of s_vo) after each IMU sample of a synthetic flight up to 16 m."""
     sc = SyntheticConfig(duration_s=60.0, seed=3)
     vo = {
@@ -64,6 +64,7 @@ def _scale_sigmas(q1: float) -> tuple[np.ndarray, np.ndarray]:
         "scale_sigma": 0.01,
         "scale_random_walk_per_sqrt_s": 1e-3,
         "scale_random_walk_per_sqrt_s_per_m": q1,
+        "scale_random_walk_from_height_m": from_height_m,
     }
     ekf = Ekf(load(EkfConfig, merge(to_dict(matching_config(sc)), {"vo": vo})))
     h, sig = [], []
@@ -81,6 +82,16 @@ def test_scale_walk_grows_with_height() -> None:
     assert h.max() > 10.0
     assert np.all(sig_height >= sig_flat - 1e-12)
     assert sig_height[h > 10.0].mean() > 1.3 * sig_flat[h > 10.0].mean()
+
+
+def test_scale_walk_grows_only_above_its_starting_height() -> None:
+    h, sig_flat = _scale_sigmas(0.0)
+    _, sig_never = _scale_sigmas(2e-4, from_height_m=h.max() + 1.0)
+    np.testing.assert_array_equal(sig_never, sig_flat)  # never above it: the constant walk, to the bit
+    _, sig_from_5 = _scale_sigmas(2e-4, from_height_m=5.0)
+    _, sig_height = _scale_sigmas(2e-4)
+    np.testing.assert_array_equal(sig_from_5[: int(np.argmax(h > 5.0))], sig_flat[: int(np.argmax(h > 5.0))])
+    assert sig_flat[-1] < sig_from_5[-1] < sig_height[-1]
 
 
 def _first_vo_innovation_cov(
