@@ -17,10 +17,11 @@ import numpy as np
 from estimator.config import EkfConfig
 from estimator.dataset_run import estimate
 from estimator.pipeline import EstimatorResult
+from estimator.updates.baro import baro_height_m
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
 from estimator.vo.vo_only import gyro_prior, run_vo_only
-from measurements import EstimateTrack, ImuSample, RelativePose, StereoFrame
+from measurements import BaroSample, EstimateTrack, ImuSample, RelativePose, StereoFrame
 from measurements.euroc.dataset import Dataset
 from measurements.variants import KINDS, VariantKind
 
@@ -134,10 +135,10 @@ def run_vo_only_variant(
     name: str, ds: Dataset, vo: VoConfig, ekf: EkfConfig, frames: Iterable[StereoFrame], T_nc0: np.ndarray
 ) -> VariantResult:
     """The VO alone (with the row's VO settings), chained from the true initial camera pose in nav ``T_nc0``,
-    gyro prior only."""
+    gyro prior only, with the barometer's height above its first reading (``VoConfig.long_range_min_height_m``)."""
     T_bc = np.asarray(ekf.vo.T_bc)
     tee = _Tee(frames)
-    priors = _gyro_priors(ds.imu, tee, T_bc, ekf)
+    priors = _with_baro_height(_gyro_priors(ds.imu, tee, T_bc, ekf), ds.baro)
     odometry = LongRangeStereoVO(vo_config_for(KINDS[name], vo))  # its row: frame to frame, for the chain
     t0 = time.perf_counter()
     traj = run_vo_only(tee, odometry, T_nc0, priors)
@@ -165,6 +166,20 @@ class _Tee:
         for f in self._it:
             self.prev_t, self.cur_t = self.cur_t, f.t_s
             yield f
+
+
+def _with_baro_height(
+    priors: Iterator[RelativePose | None], baro: Sequence[BaroSample]
+) -> Iterator[RelativePose | None]:
+    """``priors`` with ``height_m``: the barometer's height at each prior's end above its first reading
+    (interpolated; none without a barometer)."""
+    if not baro:
+        yield from priors
+        return
+    t_s = np.array([b.t_s for b in baro])
+    h_m = np.array([baro_height_m(b.pressure_pa) for b in baro])
+    for prior in priors:
+        yield None if prior is None else replace(prior, height_m=float(np.interp(prior.t_to_s, t_s, h_m) - h_m[0]))
 
 
 def _gyro_priors(

@@ -4,7 +4,8 @@ paper's Table 1 analogue for one stretch of flight, issue 11 Sec. 3).
 
 The long-range stereo VO (the scenario's ``vo:`` block, with ``--set`` overrides of ``VoConfig`` keys) starts
 from scratch at T0 and is handed the true relative camera pose as its prior, with 1 cm / 2 mrad of noise
-(``estimator.vo.synthetic.noisy_prior``): what it reports then is its own error, not an EKF's. Per window of
+(``estimator.vo.synthetic.noisy_prior``) and the camera's true height above the take-off (which picks the matcher
+model, ``VoConfig.long_range_min_height_m``): what it reports then is its own error, not an EKF's. Per window of
 ``--window`` s: the distance flown by the left camera and the error of the VO's translation along the true one,
 in % of that distance (negative: the VO's translation is too short). Also printed: the VO's stated along-track
 sigma per frame (median, % of the step).
@@ -14,7 +15,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import asdict
+from dataclasses import asdict, replace
 
 import numpy as np
 import yaml
@@ -58,6 +59,8 @@ def run(name: str, seed: int | None, t0_s: float, t1_s: float, vo: VoConfig | No
         raise ConfigError(f"--from/--to: [{t0_s}, {t1_s}] s holds {len(t)} camera frames; give a longer span")
     T_bc = np.asarray(configure_estimator(sc, ds).vo.T_bc)
     T_wc = true_camera_poses(ds, T_bc, t)
+    # the camera's true height above where it stood at the first frame (the take-off), as the EKF's prior gives it
+    height_m = T_wc[:, 2, 3] - true_camera_poses(ds, T_bc, ds.camera_times_s[:1])[0, 2, 3]
     odometry, rng = LongRangeStereoVO(vo or sc.vo), np.random.default_rng(0)
     index = {float(x): k for k, x in enumerate(t)}
     outputs = []
@@ -65,6 +68,8 @@ def run(name: str, seed: int | None, t0_s: float, t1_s: float, vo: VoConfig | No
         a = None if odometry.anchor_t_s is None else index[float(odometry.anchor_t_s)]
         T_ak = None if a is None else np.linalg.inv(T_wc[a]) @ T_wc[k]
         prior = None if T_ak is None else noisy_prior(T_ak, t[a], t[k], PRIOR_SIGMA_M, PRIOR_SIGMA_RAD, rng)
+        if prior is not None:
+            prior = replace(prior, height_m=float(height_m[k]))  # VoConfig.long_range_min_height_m
         if (out := odometry.process(frame, prior)) is not None:
             outputs.append(out)
     e = pose_errors(ds, T_bc, outputs)

@@ -35,3 +35,19 @@ def test_the_vo_alone_on_rendered_frames_follows_the_true_translation(capsys: py
     total = r["step_m"].sum()
     assert total > 5.0
     assert abs(r["along_m"].sum() - total) / total < 0.05
+
+
+def test_the_vo_gets_the_cameras_true_height_above_the_take_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The prior carries the height that picks the matcher model (``VoConfig.long_range_min_height_m``), as the
+    EKF's prior does: ci_outage flies 8-15 m above the ground at 20 s."""
+    heights = []
+    process = vo_drift.LongRangeStereoVO.process
+
+    def spy(self, frame, prior):
+        heights.append(None if prior is None else prior.height_m)
+        return process(self, frame, prior)
+
+    monkeypatch.setattr(vo_drift.LongRangeStereoVO, "process", spy)
+    vo_drift.run("ci_outage", None, 20.0, 21.0)
+    assert heights[0] is None and len(heights) >= 10
+    assert all(5.0 < h < 25.0 for h in heights[1:])
