@@ -27,6 +27,7 @@ from scenarios.software import software_versions
 from scenarios.spec import Scenario, scenario_from_dict
 
 BASE_SETTING = "base"
+MAX_ID_CHARS = 150  # a setting's id names its run folder and its NEES plot ("nees_<id>.png", written via a temp name)
 _NOT_SWEPT = ("name", "seed")  # the name keeps runs of one scenario together; seeds come from --seeds
 
 
@@ -36,11 +37,15 @@ class Setting:
 
     @property
     def id(self) -> str:
-        """Folder-safe name: ``base``, or ``key=value`` pairs joined by ``,``."""
+        """Folder-safe name: ``base``, or ``key=value`` pairs joined by ``,``; past ``MAX_ID_CHARS`` its head and
+        a hash of the whole, so that the folders and plots named after it stay within a file name's 255 bytes."""
         if not self.overrides:
             return BASE_SETTING
         text = ",".join(f"{k}={json.dumps(v, separators=(',', ':'))}" for k, v in self.overrides)
-        return re.sub(r"[^A-Za-z0-9._,=+-]", "_", text)
+        name = re.sub(r"[^A-Za-z0-9._,=+-]", "_", text)
+        if len(name) <= MAX_ID_CHARS:
+            return name
+        return f"{name[: MAX_ID_CHARS - 13]}+{hashlib.blake2b(text.encode(), digest_size=6).hexdigest()}"
 
 
 @dataclass(frozen=True)

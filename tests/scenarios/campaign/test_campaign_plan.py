@@ -64,3 +64,22 @@ def test_plan_validates_every_setting_and_shares_clean_renders(tmp_path) -> None
         make_plan("ci_outage", (1,), [parse_sweep("vo.no_such_key=1")], None, tmp_path, tmp_path)
     with pytest.raises(ConfigError, match="--variants"):
         make_plan("ci_outage", (1,), [], ("ekf", "bogus"), tmp_path, tmp_path)
+
+
+def test_a_long_setting_gets_an_id_that_names_a_file(tmp_path) -> None:
+    """Six sweeps of long keys make a name past a file name's 255 bytes once "nees_" and a temp suffix are added:
+    the id keeps its head and a hash of the whole, the same for the same setting and distinct from its neighbour's."""
+    sweeps = [
+        "vo.long_range_right_row_noise=disparity",
+        "vo.long_range_stereo_sigma_d_px=0.08",
+        "vo.long_range_subpixel=bspline",
+        "vo.long_range_min_height_m=30",
+        "estimator.vo.scale_random_walk_per_sqrt_s_per_m=0.00001,0.00002",
+        "estimator.vo.scale_random_walk_from_height_m=30",
+    ]
+    a, b = settings_grid([parse_sweep(x) for x in sweeps])
+    assert a.id != b.id and a.id == settings_grid([parse_sweep(x) for x in sweeps])[0].id
+    assert len(a.id) <= 150 and a.id.startswith("vo.long_range_right_row_noise=_disparity_,")
+    (tmp_path / f".nees_{a.id}.png.abcdefgh.tmp").write_bytes(b"")  # as the plot's atomic write names it
+    short = settings_grid([parse_sweep("vo.long_range_min_height_m=30")])[0]
+    assert short.id == "vo.long_range_min_height_m=30"  # a short id is as before
