@@ -49,21 +49,20 @@ class VoConfig:
     # bspline alone costs that z too (0.213, 9 of 10 seeds)
     right_row_noise: str = field(default="independent", metadata={"choices": ("independent", "disparity")})
     # The same three in long-range mode only (Sec. 3.1: disparities of about a pixel) where given; null: as above.
-    # long_range_stereo_sigma_d_px sets the rows' sigma (a long-range frame adds no static-stereo point). With
-    # disparity, 0.08 px and bspline there, gps_outage_500s x is 5.95 against 14.35 m over ten seeds (better on all
-    # ten), but the low ci_* flights flip to long-range mode for a few frames (at rest, tilted turns, landing: the
-    # skyline is most of what they see, where the matcher's sigma is 0.15-0.26 px) and ci_outage x is worse on 10 of
-    # 10 seeds: off (docs/tuning.md, "Horizon frames")
+    # long_range_stereo_sigma_d_px sets the rows' sigma (a long-range frame adds no static-stereo point). On: the
+    # matcher's own model (disparity rows, its measured 0.08 px, bspline), which holds the map's scale at 100-150 m
+    # (gps_outage_500s x over the outage better on every one of ten seeds; docs/tuning.md)
     long_range_right_row_noise: str | None = field(
-        default=None, metadata={"choices": ("independent", "disparity", None)}
+        default="disparity", metadata={"choices": ("independent", "disparity", None)}
     )
-    long_range_stereo_sigma_d_px: float | None = field(default=None, metadata=_r(1e-3, None))
-    long_range_subpixel: str | None = field(default=None, metadata={"choices": ("linear", "bspline", None)})
-    # Those three only where the EKF's prior puts the camera at least this high above the nav origin (take-off), m;
-    # below, a long-range frame keeps stereo mode's model: there the near ground fills the lower image, so only a
-    # scene of far silhouettes (skyline, tree lines, whose disparity sigma is 2-3x terrain's) makes a frame long
-    # range. 0: everywhere (with no prior, a frame counts as below a minimum)
-    long_range_min_height_m: float = field(default=0.0, metadata=_r(0.0, None))
+    long_range_stereo_sigma_d_px: float | None = field(default=0.08, metadata=_r(1e-3, None))
+    long_range_subpixel: str | None = field(default="bspline", metadata={"choices": ("linear", "bspline", None)})
+    # Those three only where the prior puts the camera at least this high above the nav origin (take-off) [m]
+    # (RelativePose.height_m: the EKF's; a frame without it, as with no prior, counts as below). Lower, a frame is
+    # long range only where far silhouettes (the skyline, tree lines) are most of what the VO sees, and their
+    # disparity sigma is 2-3x terrain's: the low flights keep stereo mode's model there (docs/tuning.md, "Horizon
+    # frames"). 0: everywhere.
+    long_range_min_height_m: float = field(default=30.0, metadata=_r(0.0, None))
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
     # estimate (the paper's blend, weight w = reprojection_weight). On: the vision-only answer (false, issue 11

@@ -17,6 +17,18 @@ from estimator.vo.synthetic import SyntheticSequence, make_sequence, noisy_prior
 from measurements import so3
 from measurements.config import ConfigError, load
 
+# the long_range_* keys: stereo mode's model in long-range frames too, and the matcher's own model (the default's)
+STEREO_MODEL_IN_LONG_RANGE = {
+    "long_range_right_row_noise": None,
+    "long_range_stereo_sigma_d_px": None,
+    "long_range_subpixel": None,
+}
+LONG_RANGE_MODEL = {
+    "long_range_right_row_noise": "disparity",
+    "long_range_stereo_sigma_d_px": 0.08,
+    "long_range_subpixel": "bspline",
+}
+
 
 def _run(seq: SyntheticSequence, config: VoConfig, with_prior: bool = False, frames=None, height_m=None):
     vo = LongRangeStereoVO(config)
@@ -183,10 +195,8 @@ def test_long_range_matcher_model_applies_in_long_range_mode_only(
 ) -> None:
     """The ``long_range_*`` keys leave the stereo-mode VO (10 m) byte for byte as it was, change the answers where
     it tracks in long-range mode (150 m) and keep them accurate; a bad value is refused with the key named."""
-    base = VoConfig(relative_to="previous_frame")
-    lr = dataclasses.replace(
-        base, long_range_right_row_noise="disparity", long_range_stereo_sigma_d_px=0.08, long_range_subpixel="bspline"
-    )
+    base = dataclasses.replace(VoConfig(relative_to="previous_frame"), **STEREO_MODEL_IN_LONG_RANGE)
+    lr = dataclasses.replace(base, **LONG_RANGE_MODEL, long_range_min_height_m=0.0)
     vo_low, low_base, _ = _run(low_sequence, base)
     _, low_lr, _ = _run(low_sequence, lr)
     assert vo_low.mode == "stereo"
@@ -212,11 +222,10 @@ def test_long_range_matcher_model_waits_for_the_minimum_height(high_sequence: Sy
     """With ``long_range_min_height_m``, a long-range frame uses the ``long_range_*`` model only where the prior's
     height reaches the minimum: below it (or with no prior) the VO gives the answers of stereo mode's model, byte
     for byte; above it those of the model without a minimum. A negative minimum is refused with the key named."""
-    base = VoConfig(relative_to="previous_frame")
-    lr = dataclasses.replace(
-        base, long_range_right_row_noise="disparity", long_range_stereo_sigma_d_px=0.08, long_range_subpixel="bspline"
-    )
+    base = dataclasses.replace(VoConfig(relative_to="previous_frame"), **STEREO_MODEL_IN_LONG_RANGE)
+    lr = dataclasses.replace(base, **LONG_RANGE_MODEL, long_range_min_height_m=0.0)
     gated = dataclasses.replace(lr, long_range_min_height_m=22.0)
+    assert (VoConfig().long_range_min_height_m, VoConfig().long_range_subpixel) == (30.0, "bspline")  # the default
 
     def answers(config: VoConfig, with_prior: bool, height_m: float | None) -> list[bytes]:
         vo, outs, _ = _run(high_sequence, config, with_prior=with_prior, height_m=height_m)
