@@ -143,14 +143,16 @@ class VoFusionConfig:
     # of a map (sub-pixel disparity bias, depth errors held fixed); GPS makes it observable, and through an
     # outage it is carried over with a growing sigma. Its walk [1/sqrt(s)] is q0 + q1 h at the height h [m] above
     # the nav origin (take-off): q0 scale_random_walk_per_sqrt_s, q1 scale_random_walk_per_sqrt_s_per_m, since
-    # a stereo map's relative depth error, and so its scale error, grows with the depth of the scene (q1 off:
-    # measured in docs/tuning.md). With scale_random_walk_from_height_m h0, h counts from h0 (q0 + q1 max(0, h - h0)):
-    # the height from which the VO's map is the terrain's (``VoConfig.long_range_min_height_m``).
+    # a stereo map's relative depth error, and so its scale error, grows with the depth of the scene; h counts
+    # from scale_random_walk_from_height_m h0 (q0 + q1 max(0, h - h0)), the height from which the VO's long-range
+    # frames are the terrain's (``VoConfig.long_range_min_height_m``). On at 1e-5 from 30 m: the filter follows the
+    # high legs' scale and says so (gps_outage_500s consistent over its outage); below 30 m, q0 alone, as before
+    # (docs/tuning.md).
     scale_state: bool = True
     scale_sigma: float = field(default=0.02, metadata={"range": (1e-6, None)})
     scale_random_walk_per_sqrt_s: float = field(default=3e-4, metadata={"range": (0.0, None)})
-    scale_random_walk_per_sqrt_s_per_m: float = field(default=0.0, metadata={"range": (0.0, None)})
-    scale_random_walk_from_height_m: float = field(default=0.0, metadata={"range": (0.0, None)})
+    scale_random_walk_per_sqrt_s_per_m: float = field(default=1e-5, metadata={"range": (0.0, None)})
+    scale_random_walk_from_height_m: float = field(default=30.0, metadata={"range": (0.0, None)})
     # Added in quadrature to each relative pose's rotation sigma [rad] (beyond the paper; 0: the VO's own
     # covariance): the VO's rotation drift, which its per-frame covariance does not state, left to the gyro (off:
     # measured in docs/tuning.md). The floor is f0 + f1 h at the height h [m] above the nav origin (as the scale
