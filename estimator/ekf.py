@@ -240,7 +240,7 @@ class Ekf:
             self.count("baro_disabled")
             return
         if self._baro_ref is None:
-            self._baro_ref = BaroReference(height, -float(self._x.p_nb[2]))
+            self._baro_ref = BaroReference(height, self._x.height_m)
         self._add_event("baro", b.t_s, height)
 
     def process_relative_pose(self, rp: RelativePose) -> None:
@@ -262,7 +262,7 @@ class Ekf:
             return
         R_b, p_b, cov_b = frames.conjugate(self._R_bc, self._t_bc, R, p, cov)  # Eq. 36
         x = self._x  # the newest state: a frame apart from the relative pose's end
-        floor_cov = rotation_floor_cov(self.config.vo, x.R_nb, -float(x.p_nb[2]))
+        floor_cov = rotation_floor_cov(self.config.vo, x.R_nb, x.height_m)
         if floor_cov is not None:
             cov_b[3:, 3:] += floor_cov
         cov_b = scaled_translation_cov(cov_b, self.config.vo.translation_cov_scale)
@@ -288,7 +288,7 @@ class Ekf:
             return None
         dR, p_b, H = predicted_measurement(x)
         R_c, p_c, cov_c = frames.conjugate(self._R_cb, self._t_cb, dR, p_b, H.dot(P).dot(H.T))
-        return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior", height_m=-float(x.p_nb[2]))
+        return RelativePose(t_from_s, t_to_s, R_c, p_c, cov_c, mode="imu_prior", height_m=x.height_m)
 
     def state_at(self, t_s: float) -> tuple[NavState, np.ndarray] | None:
         """(x, P) at ``t_s``: re-integrated inside the buffer, extrapolated with the last sample beyond it."""
@@ -343,7 +343,7 @@ class Ekf:
         )
         self._align = []
         if self._baro_align:
-            self._baro_ref = BaroReference(float(np.mean(self._baro_align)), -float(self._x.p_nb[2]))
+            self._baro_ref = BaroReference(float(np.mean(self._baro_align)), self._x.height_m)
 
     def _jump_confirms(self, t_s: float) -> bool:
         """True if the previous sample jumped too and this one follows it: a real IMU dropout."""
@@ -477,7 +477,7 @@ class Ekf:
         if q1 == 0.0:
             return P
         P = P.copy()
-        P[IDX.s_vo, IDX.s_vo] += scale_walk_extra_var(q0, q1, -float(x.p_nb[2]) - h0, t_s - x.t_clone_s)
+        P[IDX.s_vo, IDX.s_vo] += scale_walk_extra_var(q0, q1, x.height_m - h0, t_s - x.t_clone_s)
         return P
 
     def _trim(self) -> None:

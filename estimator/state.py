@@ -93,6 +93,11 @@ class NavState(NamedTuple):
     s_vo: float = 0.0  # VO translation scale error (optional state): measured = (1 + s_vo) true
 
     @property
+    def height_m(self) -> float:
+        """Height of the body above the nav origin (the first GPS fix), m: minus the NED down coordinate."""
+        return -float(self.p_nb[2])
+
+    @property
     def v_n(self) -> np.ndarray:
         return self.R_nb @ self.v_b
 

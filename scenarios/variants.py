@@ -17,11 +17,11 @@ import numpy as np
 from estimator.config import EkfConfig
 from estimator.dataset_run import estimate
 from estimator.pipeline import EstimatorResult
-from estimator.updates.baro import baro_height_m
 from estimator.vo.config import VoConfig
 from estimator.vo.odometry import LongRangeStereoVO
 from estimator.vo.vo_only import gyro_prior, run_vo_only
 from measurements import BaroSample, EstimateTrack, ImuSample, RelativePose, StereoFrame
+from measurements.atmosphere import height_m_from_pressure_pa
 from measurements.euroc.dataset import Dataset
 from measurements.variants import KINDS, VariantKind
 
@@ -177,7 +177,7 @@ def _with_baro_height(
         yield from priors
         return
     t_s = np.array([b.t_s for b in baro])
-    h_m = np.array([baro_height_m(b.pressure_pa) for b in baro])
+    h_m = height_m_from_pressure_pa(np.array([b.pressure_pa for b in baro]))
     for prior in priors:
         yield None if prior is None else replace(prior, height_m=float(np.interp(prior.t_to_s, t_s, h_m) - h_m[0]))
 
