@@ -63,6 +63,10 @@ class VoConfig:
     # disparity sigma is 2-3x terrain's: the low flights keep stereo mode's model there (docs/tuning.md, "Horizon
     # frames"). 0: everywhere.
     long_range_min_height_m: float = field(default=30.0, metadata=_r(0.0, None))
+    # And only where the frame's depth quantile (long_range_depth_quantile) is at most this many times that height,
+    # so terrain fills the view: a camera 15-130 m up over terrain has 1.2-2.4, the low flights' skyline frames 30
+    # and more (docs/tuning.md). 0: no such test.
+    long_range_max_depth_per_height: float = field(default=0.0, metadata=_r(0.0, None))
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
     # estimate (the paper's blend, weight w = reprojection_weight). On: the vision-only answer (false, issue 11

@@ -74,6 +74,7 @@ class LongRangeStereoVO:
         self._kf_landmarks = 0
         self._kf_p_m = np.zeros(3)
         self._below_model_height = False
+        self._depth_q_m = np.inf  # the last frame's depth quantile (Sec. 3.1's mode switch)
 
     # ------------------------------------------------------------------ public
     @property
@@ -87,7 +88,7 @@ class LongRangeStereoVO:
         if prior is not None and abs(prior.t_from_s - self._anchor[0]) > 1e-6:
             raise ValueError(f"prior.t_from_s {prior.t_from_s!r}: a prior starts at anchor_t_s {self._anchor[0]!r}")
         self.frames += 1
-        self._below_model_height = _below(prior, self.config.long_range_min_height_m)
+        self._below_model_height = _below(prior, self.config, self._depth_q_m)
         cam = StereoCamera.from_calibration(frame.calib)
         tracked, out = (False, None) if self._prev_left is None else self._track(frame, cam, prior)
         if not tracked:
@@ -158,7 +159,8 @@ class LongRangeStereoVO:
         depth = (m.P_m[keep] @ res.R_cm.T + res.t_cm)[:, 2]
         depth = depth[m.is_map[keep]] if m.is_map[keep].any() else depth
         median_depth = float(np.median(depth))
-        self._set_mode(_depth_quantile(depth, c.long_range_depth_quantile) / cam.baseline_m)
+        depth_q_m = _depth_quantile(depth, c.long_range_depth_quantile)
+        self._set_mode(depth_q_m / cam.baseline_m, depth_q_m)
         self._frames_since_kf += 1
         n_new = 0
         keyframe = self._need_keyframe(len(keep), T_mc, median_depth)
@@ -220,13 +222,15 @@ class LongRangeStereoVO:
     @property
     def _model(self) -> str:
         """The mode whose matcher model (``VoConfig.long_range_*``) this frame uses: stereo mode's in a long-range
-        frame below ``long_range_min_height_m``."""
+        frame below ``long_range_min_height_m`` or beyond ``long_range_max_depth_per_height``."""
         return "stereo" if self._below_model_height else self.mode
 
-    def _set_mode(self, depth_baseline_ratio: float) -> None:
-        """Sec. 3.1: long-range (monocular-like) mode when the depth-to-baseline ratio is large."""
+    def _set_mode(self, depth_baseline_ratio: float, depth_q_m: float) -> None:
+        """Sec. 3.1: long-range (monocular-like) mode when the depth-to-baseline ratio is large; ``depth_q_m`` the
+        depth quantile it is taken from (``_below``)."""
         far = self.config.long_range and depth_baseline_ratio > self.config.long_range_depth_ratio
         self.mode = "long_range" if far else "stereo"
+        self._depth_q_m = depth_q_m
 
     def _need_keyframe(self, n_tracked: int, T_mc: np.ndarray, median_depth_m: float) -> bool:
         c = self.config
@@ -339,7 +343,8 @@ class LongRangeStereoVO:
                 good = d[finite]
                 # depth quantile q is the disparity quantile 1 - q (d = f_x B / z)
                 d_q = _depth_quantile(good, 1.0 - c.long_range_depth_quantile) if len(good) else 0.0
-                self._set_mode(cam.fx_px / d_q if d_q > 0 else np.inf)
+                ratio = cam.fx_px / d_q if d_q > 0 else np.inf
+                self._set_mode(ratio, ratio * cam.baseline_m)
             direct = finite & (d >= c.stereo_min_disparity_px) & (self.mode == "stereo")
             candidate = finite & ~direct
         rows = np.flatnonzero(direct | candidate)[: m.free_count()]
@@ -454,12 +459,16 @@ def _depth_quantile(values: np.ndarray, q: float) -> float:
     return float(np.median(values)) if q == 0.5 else float(np.quantile(values, q))
 
 
-def _below(prior: RelativePose | None, min_height_m: float) -> bool:
-    """Whether the prior puts the camera below ``min_height_m`` above the nav origin; with a minimum, a frame
+def _below(prior: RelativePose | None, c: VoConfig, depth_q_m: float) -> bool:
+    """Whether the prior puts the camera below ``c.long_range_min_height_m`` above the nav origin, or the last depth
+    quantile beyond ``c.long_range_max_depth_per_height`` times that height; with a minimum or a ratio, a frame
     without the EKF's height (no prior: the first frame, a restart) counts as below."""
-    if min_height_m <= 0.0:
+    min_height_m, ratio = c.long_range_min_height_m, c.long_range_max_depth_per_height
+    if min_height_m <= 0.0 and ratio <= 0.0:
         return False
-    return prior is None or prior.height_m is None or prior.height_m < min_height_m
+    if prior is None or prior.height_m is None:
+        return True
+    return prior.height_m < min_height_m or (ratio > 0.0 and not depth_q_m <= ratio * prior.height_m)
 
 
 def _in_mode(mode: str, long_range_value: float | str | None) -> float | str | None:

@@ -241,6 +241,29 @@ def test_long_range_matcher_model_waits_for_the_minimum_height(high_sequence: Sy
         load(VoConfig, {"long_range_min_height_m": -1.0})
 
 
+def test_long_range_matcher_model_waits_for_terrain_to_fill_the_view(high_sequence: SyntheticSequence) -> None:
+    """With ``long_range_max_depth_per_height``, a long-range frame uses the ``long_range_*`` model only where its
+    depth quantile is at most that many times the prior's height: the 150 m sequence's terrain (depths of about one
+    to two heights) passes a ratio of 100 (the answers of the model without it) and fails one of 0.1 (stereo
+    mode's model, byte for byte). The default has no such test; a negative ratio is refused with the key named."""
+    base = dataclasses.replace(VoConfig(relative_to="previous_frame"), **STEREO_MODEL_IN_LONG_RANGE)
+    lr = dataclasses.replace(base, **LONG_RANGE_MODEL, long_range_min_height_m=0.0)
+    assert VoConfig().long_range_max_depth_per_height == 0.0
+
+    def answers(config: VoConfig, height_m: float) -> list[bytes]:
+        vo, outs, _ = _run(high_sequence, config, with_prior=True, height_m=height_m)
+        assert vo.mode == "long_range"
+        return [b"" if o is None else o.p_c0c1_m.tobytes() + o.cov.tobytes() for o in outs]
+
+    terrain = answers(dataclasses.replace(lr, long_range_max_depth_per_height=100.0), 150.0)
+    assert terrain == answers(lr, 150.0)
+    assert terrain != answers(base, 150.0)
+    skyline = answers(dataclasses.replace(lr, long_range_max_depth_per_height=0.1), 150.0)
+    assert skyline == answers(base, 150.0)
+    with pytest.raises(ConfigError, match="long_range_max_depth_per_height"):
+        load(VoConfig, {"long_range_max_depth_per_height": -1.0})
+
+
 def test_disparity_sigma_growth_is_wired_through_the_vo(low_sequence: SyntheticSequence) -> None:
     """``stereo_sigma_d_per_px`` reaches the stereo-mode VO at 10 m (disparities of 10-20 px: other answers than
     without it), keeps it accurate, and a negative value is refused with the key named."""
