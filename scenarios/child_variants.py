@@ -13,7 +13,6 @@ import multiprocessing as mp
 import os
 import pickle
 import signal
-import threading
 import traceback
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -24,7 +23,7 @@ from estimator.vo.config import VoConfig
 from measurements.euroc.dataset import read_dataset
 from scenarios.cost import cpu_s
 from scenarios.variants import VariantResult, run_variant
-from sim_world.render.stream import exit_when_orphaned
+from sim_world.render.stream import start_orphan_watch
 
 
 class VariantProcessError(RuntimeError):
@@ -36,7 +35,7 @@ def _child(conn: Connection, names: tuple[str, ...], root: Path, ekf: EkfConfig,
     """In the child: the variants one after the other; sends ("ok", results, CPU seconds) or ("error", ...)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle (it ends this process)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    threading.Thread(target=exit_when_orphaned, args=(parent,), name="orphan-watch", daemon=True).start()
+    start_orphan_watch(parent)
     try:
         ds = read_dataset(root)
         results = {name: run_variant(name, ds, ekf, vo, None) for name in names}

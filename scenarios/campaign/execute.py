@@ -24,6 +24,7 @@ from scenarios.campaign.plan import Job
 from scenarios.cost import cpu_s
 from scenarios.software import version_mismatch
 from sim_world.export import ensure_dataset
+from sim_world.render.stream import start_orphan_watch
 
 JOB_FILE = "job.json"
 BACKENDS = ("local", "ray")
@@ -122,10 +123,20 @@ def execute(jobs: list[Job], backend: str, n_jobs: int, address: str | None = No
         yield from (_run_ray(waves, n_jobs, address) if backend == "ray" else _run_local(waves, n_jobs))
 
 
-def _run_local(waves: list[list[Job]], n_jobs: int) -> Iterator[dict]:
-    """A pool of fresh processes (spawned, one job each: no state carried from one run to the next)."""
+def local_pool(n_jobs: int) -> ProcessPoolExecutor:
+    """A pool of fresh processes (spawned, one job each: no state carried from one run to the next), each of
+    which ends itself when this process is gone, however it ended (SIGTERM or SIGKILL included: a killed
+    campaign leaves no job running on)."""
     ctx = mp.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=n_jobs, mp_context=ctx, max_tasks_per_child=1) as pool:
+    return ProcessPoolExecutor(
+        max_workers=n_jobs, mp_context=ctx, max_tasks_per_child=1, initializer=start_orphan_watch,
+        initargs=(os.getpid(),),
+    )  # fmt: skip
+
+
+def _run_local(waves: list[list[Job]], n_jobs: int) -> Iterator[dict]:
+    """The jobs through ``local_pool``."""
+    with local_pool(n_jobs) as pool:
         for wave in waves:
             futures = {pool.submit(run_job, job): job for job in wave}
             for fut in as_completed(futures):

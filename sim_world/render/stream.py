@@ -91,13 +91,18 @@ def exit_when_orphaned(parent_pid: int) -> None:
     os._exit(1)
 
 
+def start_orphan_watch(parent_pid: int) -> None:
+    """Start ``exit_when_orphaned`` in a daemon thread of this (child) process."""
+    threading.Thread(target=exit_when_orphaned, args=(parent_pid,), name="orphan-watch", daemon=True).start()
+
+
 def _worker(world_cfg, cam_cfg, terrain_cfg, seed, in_q, out_q, stop, cache_dir, parent_pid, shm_name, n_slots) -> None:
     # Ctrl-C reaches the whole process group: the parent handles it (and ends this worker), no second traceback.
     # SIGINT was blocked from the fork on (see stream_frames), so one that came while this process started up
     # is dropped here too.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    threading.Thread(target=exit_when_orphaned, args=(parent_pid,), name="orphan-watch", daemon=True).start()
+    start_orphan_watch(parent_pid)
     times_s, p_w, R_wb, v_w, omega_b = in_q.get()
     try:
         from sim_world.render.gl import configure_backend

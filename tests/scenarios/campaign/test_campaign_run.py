@@ -132,3 +132,46 @@ def test_campaign_gate_failure_is_exit_1(tmp_path) -> None:
 def test_seed_zero_is_allowed(tmp_path, seeds: str) -> None:
     plan = make_plan(str(_scenario(tmp_path)), (0,), [], None, tmp_path / "c", tmp_path / "cache")
     assert plan.jobs[0].run_dir.name == "seed_0" and EXIT_OK == 0
+
+
+POOL_THEN_WAIT = """
+import multiprocessing as mp, time
+from scenarios.campaign.execute import local_pool
+if __name__ == "__main__":
+    pool = local_pool(2)
+    jobs = [pool.submit(time.sleep, 120.0) for _ in range(2)]
+    while len(mp.active_children()) < 2:
+        time.sleep(0.05)
+    print(" ".join(str(p.pid) for p in mp.active_children()), flush=True)
+    time.sleep(120.0)
+"""
+
+
+def _running(pid: int) -> bool:
+    """Whether ``pid`` is a live process (a zombie, dead but not yet reaped, is not)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_a_campaign_killed_with_sigterm_leaves_no_job_running() -> None:
+    """SIGTERM (or SIGKILL) to a campaign's main process, which no handler sees, ends its pool's jobs too: each
+    worker watches its parent (before the fix they ran their jobs to the end)."""
+    import signal
+    import time
+
+    main_proc = subprocess.Popen([sys.executable, "-c", POOL_THEN_WAIT], stdout=subprocess.PIPE, text=True)
+    try:
+        workers = [int(p) for p in main_proc.stdout.readline().split()]
+        assert len(workers) == 2 and all(_running(p) for p in workers)
+        main_proc.send_signal(signal.SIGTERM)
+        main_proc.wait(timeout=30)
+        deadline = time.monotonic() + 30.0  # the watch polls every 0.2 s; the jobs would sleep 120 s
+        while any(_running(p) for p in workers) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(_running(p) for p in workers)
+    finally:
+        main_proc.kill()
+        main_proc.wait()
