@@ -78,6 +78,12 @@ class LongRangeStereoVO:
 
     # ------------------------------------------------------------------ public
     @property
+    def depth_quantile_m(self) -> float:
+        """The depth quantile (``long_range_depth_quantile``) of the last frame's map points, the one Sec. 3.1's
+        mode switch took; inf before the first."""
+        return self._depth_q_m
+
+    @property
     def anchor_t_s(self) -> float | None:
         """Time of the frame the next answer (and its prior) is relative to; None before the first frame."""
         return None if self._prev_left is None else self._anchor[0]

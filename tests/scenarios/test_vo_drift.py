@@ -16,6 +16,19 @@ def test_scale_windows_gives_the_along_track_error_in_percent_of_distance() -> N
     assert rows[1][2] == pytest.approx(-1.0)
 
 
+def test_mode_rows_give_the_long_range_frames_depth_per_height_by_band() -> None:
+    """Only long-range frames with a depth count; a band without them is left out; heights of 0 do not divide."""
+    r = {
+        "frame_height_m": np.array([0.0, 0.0, 20.0, 20.0, 20.0, 100.0]),
+        "frame_long_range": np.array([True, False, True, True, False, True]),
+        "frame_depth_q_m": np.array([300.0, 10.0, 40.0, 60.0, 5.0, np.inf]),
+    }
+    rows = vo_drift.mode_rows(r, (-1.0, 5.0, 30.0, 200.0))
+    assert [row[:4] for row in rows] == [(-1.0, 5.0, 2, 1), (5.0, 30.0, 3, 2)]
+    assert rows[0][5] == pytest.approx(3000.0)  # 300 m over the 0.1 m floor
+    assert rows[1][5] == pytest.approx(2.5) and rows[1][7] == pytest.approx(50.0)
+
+
 def test_an_unknown_vo_key_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -> None:
     assert vo_drift.main(["ci_outage", "--from", "20", "--to", "21", "--set", "no_such_key=1"]) == 2
     assert "no_such_key" in capsys.readouterr().err
@@ -35,6 +48,10 @@ def test_the_vo_alone_on_rendered_frames_follows_the_true_translation(capsys: py
     total = r["step_m"].sum()
     assert total > 5.0
     assert abs(r["along_m"].sum() - total) / total < 0.05
+    n = len(r["frame_t_s"])  # every frame, with its height, mode and depth quantile
+    assert n >= 30 and np.all(np.diff(r["frame_t_s"]) > 0)
+    assert np.all((r["frame_height_m"] > 5.0) & (r["frame_height_m"] < 25.0))
+    assert np.all(np.isfinite(r["frame_depth_q_m"][1:])) and not r["frame_long_range"].any()  # level, 10 m: stereo
 
 
 def test_the_vo_gets_the_cameras_true_height_above_the_take_off(monkeypatch: pytest.MonkeyPatch) -> None:
