@@ -144,8 +144,8 @@ class VoFusionConfig:
     # outage it is carried over with a growing sigma. Its walk [1/sqrt(s)] is q0 + q1 h at the height h [m] above
     # the nav origin (take-off): q0 scale_random_walk_per_sqrt_s, q1 scale_random_walk_per_sqrt_s_per_m, since
     # a stereo map's relative depth error, and so its scale error, grows with the depth of the scene; h counts
-    # from scale_random_walk_from_height_m h0 (q0 + q1 max(0, h - h0)), the height from which the VO's long-range
-    # frames are the terrain's (``VoConfig.long_range_min_height_m``). On at 1e-5 from 30 m: the filter follows the
+    # from scale_random_walk_from_height_m h0 (q0 + q1 max(0, h - h0)), above every low flight's highest point
+    # (docs/tuning.md). On at 1e-5 from 30 m: the filter follows the
     # high legs' scale and says so (gps_outage_500s consistent over its outage); below 30 m, q0 alone, as before
     # (docs/tuning.md).
     scale_state: bool = True

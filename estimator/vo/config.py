@@ -58,15 +58,15 @@ class VoConfig:
     long_range_stereo_sigma_d_px: float | None = field(default=0.08, metadata=_r(1e-3, None))
     long_range_subpixel: str | None = field(default="bspline", metadata={"choices": ("linear", "bspline", None)})
     # Those three only where the prior puts the camera at least this high above the nav origin (take-off) [m]
-    # (RelativePose.height_m: the EKF's; a frame without it, as with no prior, counts as below). Lower, a frame is
-    # long range only where far silhouettes (the skyline, tree lines) are most of what the VO sees, and their
-    # disparity sigma is 2-3x terrain's: the low flights keep stereo mode's model there (docs/tuning.md, "Horizon
-    # frames"). 0: everywhere.
-    long_range_min_height_m: float = field(default=30.0, metadata=_r(0.0, None))
-    # And only where the frame's depth quantile (long_range_depth_quantile) is at most this many times that height,
-    # so terrain fills the view: a camera 15-130 m up over terrain has 1.2-2.4, the low flights' skyline frames 30
-    # and more (docs/tuning.md). 0: no such test.
-    long_range_max_depth_per_height: float = field(default=0.0, metadata=_r(0.0, None))
+    # (RelativePose.height_m: the EKF's; a frame without it, as with no prior, counts as below). 0: at any height
+    long_range_min_height_m: float = field(default=0.0, metadata=_r(0.0, None))
+    # and only where the frame's depth quantile (long_range_depth_quantile) is at most this many times that height:
+    # where terrain fills the view. A camera 15-150 m up over terrain has 1.2-2.4; the low flights' long-range frames
+    # at rest and in tilted turns, whose features sit on the skyline (disparity sigma 2-3x terrain's), 30 and more
+    # (scenarios.vo_drift --modes). 0: no such test. On at 5 at any height: gps_outage_300s's leg at 27 m keeps its
+    # scale (y over the outage better on ten of ten seeds; x worse, a heading error it had hidden) and every ci_*
+    # gate passes (docs/tuning.md)
+    long_range_max_depth_per_height: float = field(default=5.0, metadata=_r(0.0, None))
     huber_k: float = field(default=1.5, metadata=_r(0.1, None))  # on the whitened residual norm
     # Eq. 8: the IMU prior starts the optimiser and guides matching; with prior_in_estimate it also enters the
     # estimate (the paper's blend, weight w = reprojection_weight). On: the vision-only answer (false, issue 11

@@ -23,10 +23,12 @@ STEREO_MODEL_IN_LONG_RANGE = {
     "long_range_stereo_sigma_d_px": None,
     "long_range_subpixel": None,
 }
-LONG_RANGE_MODEL = {
+LONG_RANGE_MODEL = {  # everywhere in long-range mode: no minimum height, no depth-per-height test
     "long_range_right_row_noise": "disparity",
     "long_range_stereo_sigma_d_px": 0.08,
     "long_range_subpixel": "bspline",
+    "long_range_min_height_m": 0.0,
+    "long_range_max_depth_per_height": 0.0,
 }
 
 
@@ -196,7 +198,7 @@ def test_long_range_matcher_model_applies_in_long_range_mode_only(
     """The ``long_range_*`` keys leave the stereo-mode VO (10 m) byte for byte as it was, change the answers where
     it tracks in long-range mode (150 m) and keep them accurate; a bad value is refused with the key named."""
     base = dataclasses.replace(VoConfig(relative_to="previous_frame"), **STEREO_MODEL_IN_LONG_RANGE)
-    lr = dataclasses.replace(base, **LONG_RANGE_MODEL, long_range_min_height_m=0.0)
+    lr = dataclasses.replace(base, **LONG_RANGE_MODEL)
     vo_low, low_base, _ = _run(low_sequence, base)
     _, low_lr, _ = _run(low_sequence, lr)
     assert vo_low.mode == "stereo"
@@ -223,9 +225,8 @@ def test_long_range_matcher_model_waits_for_the_minimum_height(high_sequence: Sy
     height reaches the minimum: below it (or with no prior) the VO gives the answers of stereo mode's model, byte
     for byte; above it those of the model without a minimum. A negative minimum is refused with the key named."""
     base = dataclasses.replace(VoConfig(relative_to="previous_frame"), **STEREO_MODEL_IN_LONG_RANGE)
-    lr = dataclasses.replace(base, **LONG_RANGE_MODEL, long_range_min_height_m=0.0)
+    lr = dataclasses.replace(base, **LONG_RANGE_MODEL)
     gated = dataclasses.replace(lr, long_range_min_height_m=22.0)
-    assert (VoConfig().long_range_min_height_m, VoConfig().long_range_subpixel) == (30.0, "bspline")  # the default
 
     def answers(config: VoConfig, with_prior: bool, height_m: float | None) -> list[bytes]:
         vo, outs, _ = _run(high_sequence, config, with_prior=with_prior, height_m=height_m)
@@ -245,10 +246,12 @@ def test_long_range_matcher_model_waits_for_terrain_to_fill_the_view(high_sequen
     """With ``long_range_max_depth_per_height``, a long-range frame uses the ``long_range_*`` model only where its
     depth quantile is at most that many times the prior's height: the 150 m sequence's terrain (depths of about one
     to two heights) passes a ratio of 100 (the answers of the model without it) and fails one of 0.1 (stereo
-    mode's model, byte for byte). The default has no such test; a negative ratio is refused with the key named."""
+    mode's model, byte for byte). The default: 5, at any height; a negative ratio is refused with the key named."""
     base = dataclasses.replace(VoConfig(relative_to="previous_frame"), **STEREO_MODEL_IN_LONG_RANGE)
-    lr = dataclasses.replace(base, **LONG_RANGE_MODEL, long_range_min_height_m=0.0)
-    assert VoConfig().long_range_max_depth_per_height == 0.0
+    lr = dataclasses.replace(base, **LONG_RANGE_MODEL)
+    default = VoConfig()
+    assert (default.long_range_min_height_m, default.long_range_max_depth_per_height) == (0.0, 5.0)
+    assert default.long_range_subpixel == "bspline"
 
     def answers(config: VoConfig, height_m: float) -> list[bytes]:
         vo, outs, _ = _run(high_sequence, config, with_prior=True, height_m=height_m)
