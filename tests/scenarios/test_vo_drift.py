@@ -68,3 +68,10 @@ def test_the_vo_gets_the_cameras_true_height_above_the_take_off(monkeypatch: pyt
     vo_drift.run("ci_outage", None, 20.0, 21.0)
     assert heights[0] is None and len(heights) >= 10
     assert all(5.0 < h < 25.0 for h in heights[1:])
+
+
+def test_modes_prints_the_long_range_frames_by_height_band(capsys: pytest.CaptureFixture[str]) -> None:
+    """``--modes`` adds the table's header (a level second of ci_outage at 10 m has no long-range frame)."""
+    assert vo_drift.main(["ci_outage", "--from", "20", "--to", "21", "--modes"]) == 0
+    out = capsys.readouterr().out
+    assert "height band" in out and "depth quantile / height" in out
