@@ -16,7 +16,8 @@ gates:
   # Ten-seed medians: ekf over the outage x 0.670, y 2.59, z 0.418 m; ekf_stereo_vo horizontal 3.72 m; ekf_no_vo /
   # ekf horizontal 9.29. The gates before were set on another machine's kernels (docs/tuning.md, "One set of numeric
   # kernels"; ratio 10.2 there): the ratio gate of 9.7, failed with the pinned kernels, is re-set at 7.1; x is
-  # tightened, y, z and ekf_stereo_vo kept.
+  # tightened, y, z and ekf_stereo_vo kept. The same command at 995b65c (vo.long_range_max_depth_per_height: 5):
+  # x 0.827, y 1.23, z 0.397 m; ekf_stereo_vo 3.07 m; ekf_no_vo / ekf 12.6.
   # Tighten them as the system improves; never loosen them to make a change pass.
   - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.88}
   - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 2.73}

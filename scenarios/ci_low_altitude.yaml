@@ -15,7 +15,8 @@ gates:
   # position NEES inside the 95 % band of chi-square(3), [0.216, 9.35].
   # Ten-seed medians: ekf over the outage x 0.584, y 0.518, z 0.136 m; ekf_no_vo / ekf x 8.2, y 9.6 (the gates
   # before were on another machine's kernels, docs/tuning.md "One set of numeric kernels"): x and the y ratio are
-  # tightened, y, z and the x ratio kept.
+  # tightened, y, z and the x ratio kept. The same command at 995b65c (vo.long_range_max_depth_per_height: 5):
+  # x 0.592, y 0.491, z 0.135 m; ekf_no_vo / ekf x 8.2, y 9.8.
   # Tighten them as the system improves; never loosen them to make a change pass.
   - {variant: ekf, window: gps_outage, metric: rmse_m.x, threshold: 0.76}
   - {variant: ekf, window: gps_outage, metric: rmse_m.y, threshold: 0.65}

@@ -4,13 +4,13 @@ paper's Table 1 analogue for one stretch of flight, issue 11 Sec. 3).
 
 The long-range stereo VO (the scenario's ``vo:`` block, with ``--set`` overrides of ``VoConfig`` keys) starts
 from scratch at T0 and is handed the true relative camera pose as its prior, with 1 cm / 2 mrad of noise
-(``estimator.vo.synthetic.noisy_prior``) and the camera's true height above the take-off (which picks the matcher
-model, ``VoConfig.long_range_min_height_m``): what it reports then is its own error, not an EKF's. Per window of
-``--window`` s: the distance flown by the left camera and the error of the VO's translation along the true one,
-in % of that distance (negative: the VO's translation is too short). Also printed: the VO's stated along-track
-sigma per frame (median, % of the step). With ``--modes``, per band of true height: the frames, those the VO tracks
-in long-range mode, and their depth quantile (the one Sec. 3.1's mode switch takes) over the height, which
-``VoConfig.long_range_max_depth_per_height`` tests.
+(``estimator.vo.synthetic.noisy_prior``) and the camera's true height above the take-off (which, with the frame's
+depth, picks the matcher model: ``VoConfig.long_range_max_depth_per_height``): what it reports then is its own
+error, not an EKF's. Per window of ``--window`` s: the distance flown by the left camera and the error of the VO's
+translation along the true one, in % of that distance (negative: the VO's translation is too short). Also printed:
+the VO's stated along-track sigma per frame (median, % of the step). With ``--modes``, per band of true height: the
+frames, those the VO tracks in long-range mode, and their depth quantile (the one Sec. 3.1's mode switch takes)
+over the height, which ``VoConfig.long_range_max_depth_per_height`` tests.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def run(name: str, seed: int | None, t0_s: float, t1_s: float, vo: VoConfig | No
         T_ak = None if a is None else np.linalg.inv(T_wc[a]) @ T_wc[k]
         prior = None if T_ak is None else noisy_prior(T_ak, t[a], t[k], PRIOR_SIGMA_M, PRIOR_SIGMA_RAD, rng)
         if prior is not None:
-            prior = replace(prior, height_m=float(height_m[k]))  # VoConfig.long_range_min_height_m
+            prior = replace(prior, height_m=float(height_m[k]))  # VoConfig.long_range_max_depth_per_height
         if (out := odometry.process(frame, prior)) is not None:
             outputs.append(out)
         frames.append((t[k], height_m[k], odometry.mode == "long_range", odometry.depth_quantile_m))

@@ -73,7 +73,7 @@ class LongRangeStereoVO:
         self._frames_since_kf = 0
         self._kf_landmarks = 0
         self._kf_p_m = np.zeros(3)
-        self._below_model_height = False
+        self._stereo_model = False
         self._depth_q_m = np.inf  # the last frame's depth quantile (Sec. 3.1's mode switch)
 
     # ------------------------------------------------------------------ public
@@ -94,7 +94,7 @@ class LongRangeStereoVO:
         if prior is not None and abs(prior.t_from_s - self._anchor[0]) > 1e-6:
             raise ValueError(f"prior.t_from_s {prior.t_from_s!r}: a prior starts at anchor_t_s {self._anchor[0]!r}")
         self.frames += 1
-        self._below_model_height = _below(prior, self.config, self._depth_q_m)
+        self._stereo_model = _keeps_stereo_model(prior, self.config, self._depth_q_m)
         cam = StereoCamera.from_calibration(frame.calib)
         tracked, out = (False, None) if self._prev_left is None else self._track(frame, cam, prior)
         if not tracked:
@@ -229,11 +229,11 @@ class LongRangeStereoVO:
     def _model(self) -> str:
         """The mode whose matcher model (``VoConfig.long_range_*``) this frame uses: stereo mode's in a long-range
         frame below ``long_range_min_height_m`` or beyond ``long_range_max_depth_per_height``."""
-        return "stereo" if self._below_model_height else self.mode
+        return "stereo" if self._stereo_model else self.mode
 
     def _set_mode(self, depth_baseline_ratio: float, depth_q_m: float) -> None:
         """Sec. 3.1: long-range (monocular-like) mode when the depth-to-baseline ratio is large; ``depth_q_m`` the
-        depth quantile it is taken from (``_below``)."""
+        depth quantile it is taken from (``_keeps_stereo_model``)."""
         far = self.config.long_range and depth_baseline_ratio > self.config.long_range_depth_ratio
         self.mode = "long_range" if far else "stereo"
         self._depth_q_m = depth_q_m
@@ -465,10 +465,11 @@ def _depth_quantile(values: np.ndarray, q: float) -> float:
     return float(np.median(values)) if q == 0.5 else float(np.quantile(values, q))
 
 
-def _below(prior: RelativePose | None, c: VoConfig, depth_q_m: float) -> bool:
-    """Whether the prior puts the camera below ``c.long_range_min_height_m`` above the nav origin, or the last depth
-    quantile beyond ``c.long_range_max_depth_per_height`` times that height; with a minimum or a ratio, a frame
-    without the EKF's height (no prior: the first frame, a restart) counts as below."""
+def _keeps_stereo_model(prior: RelativePose | None, c: VoConfig, depth_q_m: float) -> bool:
+    """Whether a long-range frame keeps stereo mode's matcher model: the prior puts the camera below
+    ``c.long_range_min_height_m`` above the nav origin, or the last depth quantile is beyond
+    ``c.long_range_max_depth_per_height`` times that height; with a minimum or a ratio, a frame without the EKF's
+    height (no prior: the first frame, a restart) keeps it."""
     min_height_m, ratio = c.long_range_min_height_m, c.long_range_max_depth_per_height
     if min_height_m <= 0.0 and ratio <= 0.0:
         return False
