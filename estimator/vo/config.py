@@ -78,6 +78,12 @@ class VoConfig:
     min_inliers: int = field(default=15, metadata=_r(6, None))
     prior_floor_sigma_m: float = field(default=0.005, metadata=_r(0.0, None))  # added to the prior's sigmas,
     prior_floor_sigma_rad: float = field(default=5e-4, metadata=_r(0.0, None))  # so it never pins the pose
+    # A measuring tool, not a model (0: off): k > 0 multiplies each prior's translation by 1 + k 2^-48 before use, a
+    # change in its last bits. The VO turns a last bit into another feature track, so this is a new draw of every
+    # seed with the same sensor noise and the same equations: a campaign swept over k (`--sweep vo.redraw=1,2,3`)
+    # shows how far a change that only reshuffles last bits (another summation order, an inert state) moves each
+    # gate, beside what a change of the model does (python -m scenarios.campaign.compare; docs/tuning.md, "Redraws")
+    redraw: int = field(default=0, metadata=_r(0, 1023))
     # mode switch and keyframes (Sec. 3.1)
     long_range_depth_ratio: float = field(default=100.0, metadata=_r(1.0, None))  # median depth / baseline
     # Which depth the ratio takes: the median (0.5, the paper's "current baseline-depth ratio"), or a lower quantile

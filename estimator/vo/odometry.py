@@ -16,6 +16,7 @@ import time
 from collections import defaultdict
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 
 import numpy as np
 
@@ -93,6 +94,8 @@ class LongRangeStereoVO:
         _validate(frame)
         if prior is not None and abs(prior.t_from_s - self._anchor[0]) > 1e-6:
             raise ValueError(f"prior.t_from_s {prior.t_from_s!r}: a prior starts at anchor_t_s {self._anchor[0]!r}")
+        if prior is not None and self.config.redraw:
+            prior = redrawn(prior, self.config.redraw)
         self.frames += 1
         self._stereo_model = _keeps_stereo_model(prior, self.config, self._depth_q_m)
         cam = StereoCamera.from_calibration(frame.calib)
@@ -488,6 +491,11 @@ def _row_sigma(c: VoConfig, mode: str) -> float | None:
     rows = _in_mode(mode, c.long_range_right_row_noise) or c.right_row_noise
     sigma = _in_mode(mode, c.long_range_stereo_sigma_d_px) or c.stereo_sigma_d_px
     return sigma if rows == "disparity" else None
+
+
+def redrawn(prior: RelativePose, k: int) -> RelativePose:
+    """``prior`` with its translation times 1 + k 2^-48 (``VoConfig.redraw``): the same prior but for its last bits."""
+    return replace(prior, p_c0c1_m=prior.p_c0c1_m * (1.0 + k * 2.0**-48))
 
 
 def _validate(frame: StereoFrame) -> None:

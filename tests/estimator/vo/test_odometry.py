@@ -13,6 +13,7 @@ import pytest
 
 from estimator.vo import LongRangeStereoVO, VoConfig
 from estimator.vo.bench import prior_leak
+from estimator.vo.odometry import redrawn
 from estimator.vo.synthetic import SyntheticSequence, make_sequence, noisy_prior
 from measurements import so3
 from measurements.config import ConfigError, load
@@ -112,6 +113,27 @@ def test_deterministic(low_sequence: SyntheticSequence) -> None:
     for x, y in zip(a, b, strict=True):
         if x is not None:
             assert x.p_c0c1_m.tobytes() == y.p_c0c1_m.tobytes() and x.cov.tobytes() == y.cov.tobytes()
+
+
+def test_redraw_changes_the_priors_last_bits_only(high_sequence: SyntheticSequence) -> None:
+    """vo.redraw k: each prior's translation times 1 + k 2^-48, a last-bit change (0: the prior as given)."""
+    T = np.eye(4)
+    T[:3, 3] = (0.3, -0.1, 1.2)
+    prior = noisy_prior(T, 0.0, 0.1, 0.05, 0.002, np.random.default_rng(1))
+    for k in (1, 3, 1023):
+        p = redrawn(prior, k).p_c0c1_m
+        assert not np.array_equal(p, prior.p_c0c1_m)
+        np.testing.assert_allclose(p, prior.p_c0c1_m, rtol=1024 * 2.0**-48, atol=0.0)
+    assert redrawn(prior, 2).R_c0c1 is prior.R_c0c1 and redrawn(prior, 2).cov is prior.cov
+    frames = high_sequence.frames[:12]
+    base = _run(high_sequence, VoConfig(relative_to="previous_frame"), with_prior=True, frames=frames)[1]
+    again = _run(high_sequence, VoConfig(relative_to="previous_frame", redraw=0), with_prior=True, frames=frames)[1]
+    other = _run(high_sequence, VoConfig(relative_to="previous_frame", redraw=1), with_prior=True, frames=frames)[1]
+    pairs = [(x, y, z) for x, y, z in zip(base, again, other, strict=True) if x is not None]
+    assert pairs and all(x.p_c0c1_m.tobytes() == y.p_c0c1_m.tobytes() for x, y, _ in pairs)  # 0 is off
+    assert any(x.p_c0c1_m.tobytes() != z.p_c0c1_m.tobytes() for x, _, z in pairs)  # 1 reaches the answer
+    with pytest.raises(ConfigError, match="redraw"):
+        load(VoConfig, {"redraw": -1})
 
 
 def test_bad_frames_raise_clear_errors(low_sequence: SyntheticSequence) -> None:
