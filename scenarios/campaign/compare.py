@@ -10,6 +10,13 @@ ratios other / base, on how many seeds the other setting is worse (in the gate's
 gate, smaller for a ``>=`` one), and the two-sided Wilcoxon signed-rank p-value of the log ratios. A gate is
 ``worse`` or ``better`` where p < ``--alpha`` (default 0.05), ``no detectable difference`` elsewhere.
 
+Redraws (``--redraws DIR``, repeatable): the VO turns a last bit into another feature track, so a change that only
+reshuffles last bits (another summation order, an inert state slot) is a new draw of every seed, and one draw can sit
+low on every seed: on ci_outage three of five such no-op draws were ``worse`` in ``ekf`` x on ten of ten seeds (p
+0.002) against the pinned one (docs/tuning.md, "Redraws"). A campaign of the base code swept over ``vo.redraw``
+(``--sweep vo.redraw=1,2,3``) gives more draws: every setting of each DIR joins BASE's setting, each seed's base value
+is the median over the draws that ran it, and the table adds the draws' spread (the median over seeds of max / min).
+
 Exit codes: 0 no gate worse, 1 some gate worse, 2 bad usage or an unreadable campaign folder.
 """
 
@@ -22,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import wilcoxon
+from scipy.stats import norm, rankdata, wilcoxon
 
 from evaluation.gates import gate_label
 from evaluation.report import _table
@@ -42,32 +49,66 @@ class Paired:
     gate: str
     comparison: str  # the gate's: "max" (larger is worse) or "min" (smaller is worse)
     seeds: tuple[int, ...]
-    base: tuple[float, ...]
+    base: tuple[float, ...]  # per seed: BASE's value
     other: tuple[float, ...]
+    redraws: tuple[tuple[float, ...], ...] = ()  # per seed: the values of BASE's redraws that ran it (empty: none)
+
+    @property
+    def redrawn(self) -> bool:
+        return any(self.redraws)
+
+    @property
+    def draws(self) -> tuple[tuple[float, ...], ...]:
+        """Per seed: every draw of the base, BASE's own value first."""
+        extra = self.redraws or ((),) * len(self.base)
+        return tuple((b, *r) for b, r in zip(self.base, extra, strict=True))
+
+    @property
+    def base_median(self) -> np.ndarray:
+        """Per seed: BASE's value, or the median over BASE and its redraws."""
+        return np.array([np.median(d) for d in self.draws])
+
+    @property
+    def spread(self) -> tuple[float, ...]:
+        """Per seed: max / min over the base draws (1 where one draw)."""
+        return tuple(max(d) / min(d) for d in self.draws)
 
     @property
     def ratios(self) -> np.ndarray:
-        return np.asarray(self.other) / np.asarray(self.base)
+        return np.asarray(self.other) / self.base_median
 
     @property
     def worse_seeds(self) -> int:
         r = self.ratios
         return int(np.sum(r > 1.0) if self.comparison == "max" else np.sum(r < 1.0))
 
+    def _rank_z(self) -> float:
+        """With redraws: OTHER's rank among each seed's base draws and itself, summed over the seeds and
+        standardised. Were OTHER one more draw of BASE, each rank would be uniform on 1..m (m values; ties share the
+        mean rank): mean (m + 1) / 2, variance (m^2 - 1) / 12. > 0: OTHER's values lie high among the draws."""
+        dev, var = 0.0, 0.0
+        for d, o in zip(self.draws, self.other, strict=True):
+            m = len(d) + 1
+            dev += float(rankdata([*d, o])[-1]) - 0.5 * (m + 1)
+            var += (m * m - 1) / 12.0
+        return dev / math.sqrt(var) if var > 0.0 else 0.0
+
     @property
     def p_value(self) -> float:
-        """Two-sided Wilcoxon signed-rank test of log(other / base) = 0 (seeds with equal values dropped); 1.0 where
-        every pair is equal."""
+        """Without redraws, the two-sided Wilcoxon signed-rank test of log(other / base) = 0 (seeds with equal values
+        dropped; 1.0 where every pair is equal); with them, the two-sided rank test of ``_rank_z`` (normal)."""
+        if self.redrawn:
+            return float(2.0 * norm.sf(abs(self._rank_z())))
         log_r = np.log(self.ratios)
         if not np.any(log_r != 0.0):
             return 1.0
         return float(wilcoxon(log_r, zero_method="wilcox", alternative="two-sided").pvalue)
 
     def verdict(self, alpha: float) -> str:
-        median_log = float(np.median(np.log(self.ratios)))
-        if self.p_value >= alpha or median_log == 0.0:
+        shift = self._rank_z() if self.redrawn else float(np.median(np.log(self.ratios)))
+        if self.p_value >= alpha or shift == 0.0:
             return "no detectable difference"
-        worse = median_log > 0.0 if self.comparison == "max" else median_log < 0.0
+        worse = shift > 0.0 if self.comparison == "max" else shift < 0.0
         return "worse" if worse else "better"
 
 
@@ -91,33 +132,57 @@ def _per_seed(gate: Mapping) -> dict[int, float]:
     return out
 
 
-def paired_gates(base: Mapping, base_setting: str, other: Mapping, other_setting: str) -> list[Paired]:
-    """The gates of ``base_setting`` that ``other_setting`` has too (matched by ``gate_label`` and direction: a band's
-    two gates on one metric stay apart), paired by seed."""
-    others = {(gate_label(g), g["comparison"]): g for g in other.get("gates", []) if g.get("setting") == other_setting}
+def _gates_of(campaign: Mapping, setting: str) -> dict[tuple[str, str], Mapping]:
+    """A setting's gates by (``gate_label``, direction): a band's two gates on one metric stay apart."""
+    return {(gate_label(g), g["comparison"]): g for g in campaign.get("gates", []) if g.get("setting") == setting}
+
+
+def paired_gates(
+    base: Mapping,
+    base_setting: str,
+    other: Mapping,
+    other_setting: str,
+    redraws: list[tuple[Mapping, str]] | None = None,
+) -> list[Paired]:
+    """The gates of ``base_setting`` that ``other_setting`` has too, paired by seed; with ``redraws`` ((campaign,
+    setting) pairs: other draws of the base code), each seed's base value is the median over every draw that ran it."""
+    others = _gates_of(other, other_setting)
+    draws = [_gates_of(c, s) for c, s in redraws or []]
     out = []
-    for g in base.get("gates", []):
-        label = gate_label(g)
-        if g.get("setting") != base_setting or (label, g["comparison"]) not in others:
+    for key, g in _gates_of(base, base_setting).items():
+        if key not in others:
             continue
-        b, o = _per_seed(g), _per_seed(others[(label, g["comparison"])])
+        b = {seed: [v] for seed, v in _per_seed(g).items()}
+        for d in draws:
+            for seed, v in _per_seed(d.get(key, {})).items():
+                if seed in b:
+                    b[seed].append(v)
+        o = _per_seed(others[key])
         seeds = tuple(sorted(set(b) & set(o)))
-        out.append(Paired(label, g["comparison"], seeds, tuple(b[s] for s in seeds), tuple(o[s] for s in seeds)))
+        base_v, other_v = tuple(b[s][0] for s in seeds), tuple(o[s] for s in seeds)
+        redrawn = tuple(tuple(b[s][1:]) for s in seeds) if draws else ()
+        out.append(Paired(key[0], key[1], seeds, base_v, other_v, redrawn))
     return out
 
 
 def format_table(rows: list[Paired], alpha: float) -> str:
     """A Markdown table of ``paired_gates``; a gate with fewer than MIN_PAIRS common seeds is listed, not judged."""
+    with_spread = any(r.redrawn for r in rows)
     header = ["gate", "seeds", "base median", "other median", "median ratio other / base", "seeds worse"]
-    header += ["p (Wilcoxon)", "verdict"]
+    test = "p (rank among the draws)" if with_spread else "p (Wilcoxon)"
+    header += [test, "verdict"] + (["base draws' spread (max / min)"] if with_spread else [])
     table: list[list[object]] = []
     for r in rows:
         n = len(r.seeds)
+        spread = [f"{np.median(r.spread):.2f}" if r.seeds else ""] if with_spread else []
         if n < MIN_PAIRS:
-            table.append([f"`{r.gate}`", n, "", "", "", "", "", f"too few common seeds (at least {MIN_PAIRS})"])
+            table.append(
+                [f"`{r.gate}`", n, "", "", "", "", "", f"too few common seeds (at least {MIN_PAIRS})", *spread]
+            )
             continue
-        medians = [f"{np.median(r.base):.3g}", f"{np.median(r.other):.3g}", f"{np.median(r.ratios):.3f}"]
-        table.append([f"`{r.gate}`", n, *medians, f"{r.worse_seeds} of {n}", f"{r.p_value:.3g}", r.verdict(alpha)])
+        medians = [f"{np.median(r.base_median):.3g}", f"{np.median(r.other):.3g}", f"{np.median(r.ratios):.3f}"]
+        row = [f"`{r.gate}`", n, *medians, f"{r.worse_seeds} of {n}", f"{r.p_value:.3g}", r.verdict(alpha), *spread]
+        table.append(row)
     return "\n".join(_table(header, table)).rstrip()
 
 
@@ -128,6 +193,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--base-setting", help="BASE's setting (needed where BASE has several)")
     p.add_argument("--setting", help="OTHER's setting (needed where OTHER has several)")
     p.add_argument("--alpha", type=float, default=0.05, help="significance of a verdict (default 0.05)")
+    p.add_argument(
+        "--redraws",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a campaign of BASE's code swept over vo.redraw: its settings are more draws of the base (repeatable)",
+    )
     args = p.parse_args(argv)
     try:
         if not 0.0 < args.alpha < 1.0:
@@ -141,11 +214,18 @@ def main(argv: list[str] | None = None) -> int:
         other_setting = _setting(other, args.setting, "--setting", other_dir)
         if args.other is None and base_setting == other_setting:
             raise ConfigError(f"--setting: compares {base_setting!r} with itself; name another setting of BASE")
-        rows = paired_gates(base, base_setting, other, other_setting)
+        redraws = []
+        for d in args.redraws:
+            c = read_campaign(d)
+            if c.get("scenario") != base.get("scenario"):
+                raise ConfigError(f"--redraws {d}: scenario {c.get('scenario')!r}, BASE's is {base.get('scenario')!r}")
+            redraws += [(c, s["id"]) for s in c.get("settings", [])]
+        rows = paired_gates(base, base_setting, other, other_setting, redraws)
     except ConfigError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
-    print(f"base: {args.base} [{base_setting}]   other: {other_dir} [{other_setting}]")
+    draws = f" and {len(redraws)} redraws ({', '.join(str(d) for d in args.redraws)})" if redraws else ""
+    print(f"base: {args.base} [{base_setting}]{draws}   other: {other_dir} [{other_setting}]")
     print(format_table(rows, args.alpha) if rows else "no gate of the base setting is in the other")
     judged = [r for r in rows if len(r.seeds) >= MIN_PAIRS]
     called = [r for r in judged if r.verdict(args.alpha) != "no detectable difference"]

@@ -109,3 +109,63 @@ def test_cli_refuses_bad_usage_in_one_line(tmp_path, capsys, args, message) -> N
     assert main([a.format(c=c, o=o) for a in args]) == 2
     err = capsys.readouterr().err
     assert message.format(c=c) in err and err.count("\n") == 1
+
+
+def _draws(rng: np.random.Generator, k: int) -> np.ndarray:
+    """(10, k): k draws of each seed's value that scatter a factor of about 1.5 around SPREAD (a VO redraw)."""
+    return np.array(list(SPREAD.values()))[:, None] * np.exp(rng.normal(0.0, 0.4, size=(10, k)))
+
+
+def test_redraws_tell_a_lucky_base_draw_from_a_regression() -> None:
+    draws = _draws(np.random.default_rng(4), 5)
+    low = np.argsort(draws, axis=1)
+    lucky = draws[np.arange(10), low[:, 0]]  # the base drew the lowest of five on every seed
+    rest = np.take_along_axis(draws, low[:, 1:], axis=1)  # the other four, in no particular order but rank
+    rest = np.array([np.random.default_rng(s).permutation(r) for s, r in enumerate(rest)])
+    redraws, noop = tuple(map(tuple, rest[:, :3])), tuple(rest[:, 3])
+    alone = Paired("g", "max", tuple(SEEDS), tuple(lucky), noop)
+    assert alone.verdict(0.05) == "worse" and alone.p_value < 0.01  # one draw: a no-op looks like a regression
+    with_redraws = Paired("g", "max", tuple(SEEDS), tuple(lucky), noop, redraws)
+    assert with_redraws.redrawn and with_redraws.verdict(0.05) == "no detectable difference"
+    assert np.allclose(with_redraws.base_median, np.median(np.column_stack([lucky, rest[:, :3]]), axis=1))
+    assert all(s >= 1.0 for s in with_redraws.spread)
+    above = tuple(1.5 * draws.max(axis=1))
+    worse = Paired("g", "max", tuple(SEEDS), tuple(lucky), above, redraws)
+    assert worse.verdict(0.05) == "worse" and worse.p_value < 1e-4  # above every draw on every seed
+    assert Paired("g", "min", tuple(SEEDS), tuple(lucky), above, redraws).verdict(0.05) == "better"
+
+
+def test_redraw_rank_test_is_uniform_under_no_change() -> None:
+    """A no-op (one more draw of the same distribution) is called at about the test's level."""
+    rng = np.random.default_rng(11)
+    called = 0
+    for _ in range(400):
+        d = _draws(rng, 5)
+        p = Paired("g", "max", tuple(SEEDS), tuple(d[:, 0]), tuple(d[:, 4]), tuple(map(tuple, d[:, 1:4])))
+        called += p.verdict(0.05) != "no detectable difference"
+    assert 0.02 < called / 400 < 0.08
+
+
+def test_gates_pair_with_the_redraws_of_the_base() -> None:
+    base = {"gates": [_gate("base", {1: 1.0, 2: 2.0, 3: 3.0})]}
+    other = {"gates": [_gate("b", {1: 3.0, 2: 4.0, 3: 1.0})]}
+    redraw = {"gates": [_gate("vo.redraw=1", {1: 2.0, 3: 5.0}), _gate("vo.redraw=2", {1: 4.0, 2: 1.0})]}
+    (z,) = paired_gates(base, "base", other, "b", [(redraw, "vo.redraw=1"), (redraw, "vo.redraw=2")])
+    assert z.seeds == (1, 2, 3) and z.base == (1.0, 2.0, 3.0) and z.redraws == ((2.0, 4.0), (1.0,), (5.0,))
+    assert np.allclose(z.base_median, [2.0, 1.5, 4.0])
+
+
+def test_cli_takes_redraws_and_shows_their_spread(tmp_path, capsys) -> None:
+    base = _write(tmp_path / "a", ["base"], [_gate("base", SPREAD)])
+    redraws = _write(tmp_path / "r", ["vo.redraw=1", "vo.redraw=2"],
+                     [_gate("vo.redraw=1", {s: 1.2 * v for s, v in SPREAD.items()}),
+                      _gate("vo.redraw=2", {s: 1.4 * v for s, v in SPREAD.items()})])  # fmt: skip
+    other = _write(tmp_path / "b", ["x=1"], [_gate("x=1", {s: 1.25 * v for s, v in SPREAD.items()})])
+    assert main([base, other]) == 1  # against the one draw: 25 % worse on every seed
+    capsys.readouterr()
+    assert main([base, other, "--redraws", redraws]) == 0  # inside the draws on every seed
+    out = capsys.readouterr().out
+    assert "and 2 redraws" in out and "p (rank among the draws)" in out and "| 1.40 |" in out
+    wrong = _write(tmp_path / "w", ["base"], [_gate("base", SPREAD)], scenario="ci_outage")
+    assert main([base, other, "--redraws", wrong]) == 2
+    assert "--redraws" in capsys.readouterr().err
