@@ -15,7 +15,8 @@ reshuffles last bits (another summation order, an inert state slot) is a new dra
 low on every seed: on ci_outage three of five such no-op draws were ``worse`` in ``ekf`` x on ten of ten seeds (p
 0.002) against the pinned one (docs/tuning.md, "Redraws"). A campaign of the base code swept over ``vo.redraw``
 (``--sweep vo.redraw=1,2,3``) gives more draws: every setting of each DIR joins BASE's setting, each seed's base value
-is the median over the draws that ran it, and the table adds the draws' spread (the median over seeds of max / min).
+is the median over the draws that ran it, the verdict an exact rank test of OTHER among each seed's draws, and the
+table adds the draws' spread (the median over seeds of max / min).
 
 Exit codes: 0 no gate worse, 1 some gate worse, 2 bad usage or an unreadable campaign folder.
 """
@@ -29,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import norm, rankdata, wilcoxon
+from scipy.stats import rankdata, wilcoxon
 
 from evaluation.gates import gate_label
 from evaluation.report import _table
@@ -82,30 +83,36 @@ class Paired:
         r = self.ratios
         return int(np.sum(r > 1.0) if self.comparison == "max" else np.sum(r < 1.0))
 
-    def _rank_z(self) -> float:
-        """With redraws: OTHER's rank among each seed's base draws and itself, summed over the seeds and
-        standardised. Were OTHER one more draw of BASE, each rank would be uniform on 1..m (m values; ties share the
-        mean rank): mean (m + 1) / 2, variance (m^2 - 1) / 12. > 0: OTHER's values lie high among the draws."""
-        dev, var = 0.0, 0.0
+    def _rank_shift(self) -> tuple[float, float]:
+        """With redraws: (OTHER's ranks among each seed's base draws and itself, summed, minus their mean under no
+        change; the two-sided p-value). Were OTHER one more draw of BASE, each seed's rank would be uniform on 1..m
+        (m values), independently per seed, which gives the exact distribution of the sum (ties share the mean rank
+        and count at the nearer whole rank toward the middle). > 0: OTHER lies high among the draws."""
+        null = np.ones(1)
+        observed, mean = 0.0, 0.0
         for d, o in zip(self.draws, self.other, strict=True):
             m = len(d) + 1
-            dev += float(rankdata([*d, o])[-1]) - 0.5 * (m + 1)
-            var += (m * m - 1) / 12.0
-        return dev / math.sqrt(var) if var > 0.0 else 0.0
+            null = np.convolve(null, np.full(m, 1.0 / m))
+            observed += float(rankdata([*d, o])[-1])
+            mean += 0.5 * (m + 1)
+        shift = observed - mean
+        sums = np.arange(null.size) + len(self.draws)  # the smallest sum is one per seed
+        p = float(null[np.abs(sums - mean) >= math.floor(abs(shift) + 1e-9)].sum())
+        return shift, min(1.0, p)
 
     @property
     def p_value(self) -> float:
         """Without redraws, the two-sided Wilcoxon signed-rank test of log(other / base) = 0 (seeds with equal values
-        dropped; 1.0 where every pair is equal); with them, the two-sided rank test of ``_rank_z`` (normal)."""
+        dropped; 1.0 where every pair is equal); with them, the exact two-sided rank test of ``_rank_shift``."""
         if self.redrawn:
-            return float(2.0 * norm.sf(abs(self._rank_z())))
+            return self._rank_shift()[1]
         log_r = np.log(self.ratios)
         if not np.any(log_r != 0.0):
             return 1.0
         return float(wilcoxon(log_r, zero_method="wilcox", alternative="two-sided").pvalue)
 
     def verdict(self, alpha: float) -> str:
-        shift = self._rank_z() if self.redrawn else float(np.median(np.log(self.ratios)))
+        shift = self._rank_shift()[0] if self.redrawn else float(np.median(np.log(self.ratios)))
         if self.p_value >= alpha or shift == 0.0:
             return "no detectable difference"
         worse = shift > 0.0 if self.comparison == "max" else shift < 0.0

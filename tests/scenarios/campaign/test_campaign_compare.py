@@ -136,7 +136,7 @@ def test_redraws_tell_a_lucky_base_draw_from_a_regression() -> None:
 
 
 def test_redraw_rank_test_is_uniform_under_no_change() -> None:
-    """A no-op (one more draw of the same distribution) is called at about the test's level."""
+    """A no-op (one more draw of the same distribution) is called at the test's level or below (exact ranks)."""
     rng = np.random.default_rng(11)
     called = 0
     for _ in range(400):
