@@ -100,23 +100,32 @@ class Paired:
         p = float(null[np.abs(sums - mean) >= math.floor(abs(shift) + 1e-9)].sum())
         return shift, min(1.0, p)
 
-    @property
-    def p_value(self) -> float:
-        """Without redraws, the two-sided Wilcoxon signed-rank test of log(other / base) = 0 (seeds with equal values
-        dropped; 1.0 where every pair is equal); with them, the exact two-sided rank test of ``_rank_shift``."""
+    def _test(self) -> tuple[float, float]:
+        """(shift, two-sided p-value): without redraws, the median log(other / base) and the Wilcoxon signed-rank test
+        of log(other / base) = 0 (seeds with equal values dropped; p 1.0 where every pair is equal); with them,
+        ``_rank_shift``."""
         if self.redrawn:
-            return self._rank_shift()[1]
+            return self._rank_shift()
         log_r = np.log(self.ratios)
         if not np.any(log_r != 0.0):
-            return 1.0
-        return float(wilcoxon(log_r, zero_method="wilcox", alternative="two-sided").pvalue)
+            return 0.0, 1.0
+        return float(np.median(log_r)), float(wilcoxon(log_r, zero_method="wilcox", alternative="two-sided").pvalue)
+
+    @property
+    def p_value(self) -> float:
+        return self._test()[1]
 
     def verdict(self, alpha: float) -> str:
-        shift = self._rank_shift()[0] if self.redrawn else float(np.median(np.log(self.ratios)))
-        if self.p_value >= alpha or shift == 0.0:
+        shift, p = self._test()
+        if p >= alpha or shift == 0.0:
             return "no detectable difference"
         worse = shift > 0.0 if self.comparison == "max" else shift < 0.0
         return "worse" if worse else "better"
+
+
+def _same_scenario(campaign: Mapping, base: Mapping, where: str) -> None:
+    if campaign.get("scenario") != base.get("scenario"):
+        raise ConfigError(f"{where}: scenario {campaign.get('scenario')!r}, BASE's is {base.get('scenario')!r}")
 
 
 def _setting(campaign: Mapping, wanted: str | None, flag: str, folder: Path) -> str:
@@ -167,8 +176,8 @@ def paired_gates(
         o = _per_seed(others[key])
         seeds = tuple(sorted(set(b) & set(o)))
         base_v, other_v = tuple(b[s][0] for s in seeds), tuple(o[s] for s in seeds)
-        redrawn = tuple(tuple(b[s][1:]) for s in seeds) if draws else ()
-        out.append(Paired(key[0], key[1], seeds, base_v, other_v, redrawn))
+        extra = tuple(tuple(b[s][1:]) for s in seeds) if draws else ()
+        out.append(Paired(key[0], key[1], seeds, base_v, other_v, extra))
     return out
 
 
@@ -215,8 +224,7 @@ def main(argv: list[str] | None = None) -> int:
         base = read_campaign(args.base)
         other_dir = args.other or args.base
         other = base if args.other is None else read_campaign(other_dir)
-        if base.get("scenario") != other.get("scenario"):
-            raise ConfigError(f"{other_dir}: scenario {other.get('scenario')!r}, BASE's is {base.get('scenario')!r}")
+        _same_scenario(other, base, str(other_dir))
         base_setting = _setting(base, args.base_setting, "--base-setting", args.base)
         other_setting = _setting(other, args.setting, "--setting", other_dir)
         if args.other is None and base_setting == other_setting:
@@ -224,8 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         redraws = []
         for d in args.redraws:
             c = read_campaign(d)
-            if c.get("scenario") != base.get("scenario"):
-                raise ConfigError(f"--redraws {d}: scenario {c.get('scenario')!r}, BASE's is {base.get('scenario')!r}")
+            _same_scenario(c, base, f"--redraws {d}")
             redraws += [(c, s["id"]) for s in c.get("settings", [])]
         rows = paired_gates(base, base_setting, other, other_setting, redraws)
     except ConfigError as e:
